@@ -1,0 +1,40 @@
+"""Every exception rhtn raises on purpose, in one place so callers can catch them by kind."""
+
+from __future__ import annotations
+
+
+class RhtnError(Exception):
+    """Base class of every error rhtn raises on purpose."""
+
+
+class DomainError(RhtnError):
+    """A domain is malformed: a bad task, an undeclared task, a method or action breaking its contract."""
+
+
+class BudgetExceeded(RhtnError):
+    """A planning budget (``max_expansions`` or ``time_limit``) ran out inside the search loop.
+
+    Attributes:
+        budget: ``"max_expansions"`` or ``"time_limit"``.
+        limit: the budget's value.
+        expansions: how many task expansions the search had made when it stopped.
+        elapsed: seconds spent searching.
+    """
+
+    def __init__(self, budget: str, limit: float, expansions: int, elapsed: float) -> None:
+        self.budget = budget
+        self.limit = limit
+        self.expansions = expansions
+        self.elapsed = elapsed
+        super().__init__(
+            f"planning budget {budget}={limit} ran out after {expansions} expansions "
+            f"({elapsed:.3f} s)"
+        )
+
+
+class RepairLoopError(RhtnError):
+    """A repair procedure kept changing the task list without ever letting an action through."""
+
+
+class ConfigError(RhtnError, ValueError):
+    """A configuration or argument that cannot be satisfied or makes no sense."""

@@ -1,0 +1,322 @@
+"""The SHOP-style, total-order search at the heart of rhtn (the non-underlined part of Algorithm 1).
+
+One loop, no Python recursion: the task list is an immutable linked list of cells
+``(task, parent_node, next_cell)``, so a choice point remembers a task list by reference
+and backtracking costs nothing to set up. A choice point is pushed only while a compound
+task has methods left to try; methods are evaluated lazily, one at a time.
+
+The same loop serves offline planning (:func:`find_plan`, :func:`decompose`: run to the
+end) and online planning (:func:`seek_first_action`: stop at the first applicable action,
+which the R-HTN agent then checks against its directives).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from rhtn.errors import BudgetExceeded, DomainError
+from rhtn.htn.domain import Domain
+from rhtn.htn.tasks import Task, check_task, is_task
+
+Cell = tuple[Task, Any, Any]
+"""One cell of the task list: ``(task, parent_node, next_cell)``; ``None`` is the empty list."""
+
+Node = tuple[Task, "str | None", Any, int]
+"""A decomposition-tree node: ``(task, method name or None for an action, parent, serial)``."""
+
+_TIME_CHECK_EVERY = 1024
+
+
+def to_cells(tasks: Iterable[Task], parent: Any = None, rest: Any = None) -> Any:
+    """Build a linked task list holding ``tasks`` in order, followed by ``rest``."""
+    cells = rest
+    for task in reversed(list(tasks)):
+        cells = (task, parent, cells)
+    return cells
+
+
+def from_cells(cells: Any) -> list[Task]:
+    """The tasks of a linked task list, in order."""
+    out = []
+    while cells is not None:
+        out.append(cells[0])
+        cells = cells[2]
+    return out
+
+
+@dataclass(slots=True)
+class TreeNode:
+    """One node of a decomposition tree: a task, the method that decomposed it, its children.
+
+    ``method`` is None for an action (a leaf).
+    """
+
+    task: Task
+    method: str | None
+    children: list[TreeNode] = field(default_factory=list)
+
+    def is_action(self) -> bool:
+        """True for a leaf: a primitive task that was executed (or projected)."""
+        return self.method is None
+
+    def lines(self, indent: int = 0) -> list[str]:
+        """The subtree as indented text lines, one node a line."""
+        head = "  " * indent + repr(self.task)
+        if self.method is not None:
+            head += f"  [{self.method}]"
+        out = [head]
+        for child in self.children:
+            out.extend(child.lines(indent + 1))
+        return out
+
+
+@dataclass(frozen=True, slots=True)
+class Decomposition:
+    """A solved planning problem: the plan and the tree of tasks and methods that produced it."""
+
+    plan: list[Task]
+    roots: list[TreeNode]
+    state: Any
+    expansions: int
+
+    def explain(self) -> str:
+        """The tree as indented text: each task with the method that decomposed it."""
+        return "\n".join(line for root in self.roots for line in root.lines())
+
+
+@dataclass(frozen=True, slots=True)
+class FirstAction:
+    """What online planning found: the first applicable action ``a0`` and what follows it."""
+
+    action: Task
+    projected: Any
+    rest: Any
+    node: Node
+    expansions: int
+
+
+def find_plan(
+    domain: Domain,
+    state: Any,
+    tasks: Sequence[Task],
+    *,
+    max_expansions: int | None = None,
+    time_limit: float | None = None,
+) -> list[Task] | None:
+    """Plan offline: the list of ground actions achieving ``tasks`` from ``state``.
+
+    Returns ``[]`` when there is nothing to do and ``None`` when no plan exists. Methods
+    are tried in registration order with full chronological backtracking. Raises
+    :class:`~rhtn.errors.BudgetExceeded` when ``max_expansions`` (task expansions) or
+    ``time_limit`` (seconds) runs out, and :class:`~rhtn.errors.DomainError` on a
+    malformed domain.
+
+    >>> d = Domain("counter")
+    >>> d.add_action(lambda s, by: s + by, name="inc")
+    >>> d.add_method("count_to", lambda s, g: [("inc", 1), ("count_to", g)] if s < g else None)
+    >>> d.add_method("count_to", lambda s, g: [] if s == g else None)
+    >>> find_plan(d, 0, [("count_to", 3)])
+    [('inc', 1), ('inc', 1), ('inc', 1)]
+    """
+    result = _search(domain, state, _initial_cells(tasks), False, max_expansions, time_limit)
+    return None if result is None else result[0]
+
+
+def decompose(
+    domain: Domain,
+    state: Any,
+    tasks: Sequence[Task],
+    *,
+    max_expansions: int | None = None,
+    time_limit: float | None = None,
+) -> Decomposition | None:
+    """Plan offline like :func:`find_plan`, and also return the decomposition tree."""
+    result = _search(
+        domain, state, _initial_cells(tasks), False, max_expansions, time_limit, track_tree=True
+    )
+    if result is None:
+        return None
+    plan, final_state, expansions, nodes = result
+    return Decomposition(plan, _build_tree(nodes), final_state, expansions)
+
+
+def seek_first_action(
+    domain: Domain,
+    state: Any,
+    cells: Any,
+    *,
+    serial: int = 0,
+    max_expansions: int | None = None,
+    time_limit: float | None = None,
+) -> FirstAction | None:
+    """Decompose the linked task list ``cells`` until its first applicable action.
+
+    This is RSeekPlan up to line 10 of Algorithm 1, with backtracking among the methods
+    tried on the way. Returns None when no method sequence yields an applicable action;
+    when ``cells`` is empty, returns None as well (callers check emptiness first).
+    ``serial`` stamps the tree nodes this call creates, so a caller can tell them apart
+    from nodes made by earlier calls.
+    """
+    result = _search(domain, state, cells, True, max_expansions, time_limit, serial=serial)
+    if result is None:
+        return None
+    action, projected, rest, node, expansions = result
+    return FirstAction(action, projected, rest, node, expansions)
+
+
+def _initial_cells(tasks: Sequence[Task]) -> Any:
+    if isinstance(tasks, str | bytes) or not isinstance(tasks, Sequence):
+        raise DomainError(f"the task list must be a list of tasks, not {tasks!r}")
+    for task in tasks:
+        check_task(task, "the initial task list")
+    return to_cells(tasks)
+
+
+def _search(
+    domain: Domain,
+    state: Any,
+    cells: Any,
+    first_action_only: bool,
+    max_expansions: int | None,
+    time_limit: float | None,
+    *,
+    track_tree: bool = False,
+    serial: int = 0,
+) -> Any:
+    actions = domain.actions
+    methods = domain.methods
+    state_type = type(state)
+    limit = max_expansions if max_expansions is not None else sys.maxsize
+    started = time.perf_counter()
+    deadline = started + time_limit if time_limit is not None else None
+    plan: list[Task] = []
+    nodes: list[Node] = []
+    # Choice point: (task, parent, rest, state, plan length, node count, next method index).
+    choices: list[tuple[Any, ...]] = []
+    expansions = 0
+    # (task, parent, rest, method index) of a compound task to resume after backtracking.
+    resume: tuple[Any, ...] | None = None
+
+    while True:
+        if resume is None:
+            if cells is None:
+                return plan, state, expansions, nodes
+            task, parent, rest = cells
+            name = task[0]
+            fn = actions.get(name)
+            if fn is not None:
+                expansions += 1
+                new_state = fn(state, *task[1:])
+                if new_state is not None and new_state is not False:
+                    if type(new_state) is not state_type and not isinstance(new_state, state_type):
+                        raise DomainError(
+                            f"domain {domain.name!r}: action {name!r} returned {new_state!r} "
+                            f"for {task!r}; an action returns a new state (like the "
+                            f"{state_type.__name__} it was given) or None when not applicable"
+                        )
+                    if first_action_only:
+                        return task, new_state, rest, (task, None, parent, serial), expansions
+                    plan.append(task)
+                    if track_tree:
+                        nodes.append((task, None, parent, serial))
+                    state = new_state
+                    cells = rest
+                    continue
+                resume = _backtrack(choices)
+                if resume is None:
+                    return None
+                cells, state, plan_len, node_len, resume = resume
+                del plan[plan_len:]
+                del nodes[node_len:]
+                continue
+            task_methods = methods.get(name)
+            if task_methods is None:
+                raise _undeclared(domain, task, parent)
+            index = 0
+        else:
+            task, parent, rest, index = resume
+            resume = None
+            task_methods = methods[task[0]]
+
+        # Try the methods of a compound task, lazily, from ``index`` on.
+        args = task[1:]
+        count = len(task_methods)
+        while index < count:
+            expansions += 1
+            if expansions > limit:
+                raise BudgetExceeded(
+                    "max_expansions", limit, limit, time.perf_counter() - started
+                )
+            if deadline is not None and expansions % _TIME_CHECK_EVERY == 0:
+                now = time.perf_counter()
+                if now > deadline:
+                    raise BudgetExceeded("time_limit", time_limit, expansions, now - started)
+            method = task_methods[index]
+            index += 1
+            subtasks = method.fn(state, *args)
+            if subtasks is None or subtasks is False:
+                continue
+            if type(subtasks) is not list:
+                raise DomainError(
+                    f"domain {domain.name!r}: method {method.name!r} of {task[0]!r} returned "
+                    f"{subtasks!r} for {task!r}; a method returns a list of tasks, or None "
+                    f"when it does not apply"
+                )
+            if index < count:
+                choices.append((task, parent, rest, state, len(plan), len(nodes), index))
+            # Online, a node never points at an earlier decision's nodes: memory stays bounded
+            # however long the agent runs.
+            node = (task, method.name, parent if parent is None or parent[3] == serial else None,
+                    serial)
+            if track_tree:
+                nodes.append(node)
+            new_cells = rest
+            for sub in reversed(subtasks):
+                if not is_task(sub):
+                    check_task(sub, f"the result of method {method.name!r} for {task!r}")
+                new_cells = (sub, node, new_cells)
+            cells = new_cells
+            break
+        else:
+            resume = _backtrack(choices)
+            if resume is None:
+                return None
+            cells, state, plan_len, node_len, resume = resume
+            del plan[plan_len:]
+            del nodes[node_len:]
+
+
+def _backtrack(choices: list[tuple[Any, ...]]) -> tuple[Any, ...] | None:
+    """Pop the newest choice point: (cells, state, plan length, node count, resume tuple)."""
+    if not choices:
+        return None
+    task, parent, rest, state, plan_len, node_len, index = choices.pop()
+    return None, state, plan_len, node_len, (task, parent, rest, index)
+
+
+def _undeclared(domain: Domain, task: Task, parent: Any) -> DomainError:
+    origin = "the initial task list"
+    if parent is not None:
+        origin = f"method {parent[1]!r} of {parent[0]!r}"
+    return DomainError(
+        f"domain {domain.name!r}: task {task[0]!r} (in {task!r}, from {origin}) is neither an "
+        f"action nor a compound task with methods"
+    )
+
+
+def _build_tree(nodes: list[Node]) -> list[TreeNode]:
+    roots: list[TreeNode] = []
+    made: dict[int, TreeNode] = {}
+    for node in nodes:
+        task, method, parent, _ = node
+        tree_node = TreeNode(task, method)
+        made[id(node)] = tree_node
+        if parent is None:
+            roots.append(tree_node)
+        else:
+            made[id(parent)].children.append(tree_node)
+    return roots

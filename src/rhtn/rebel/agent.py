@@ -1,0 +1,219 @@
+"""The R-HTN online agent: plan while acting, check directives, repair or refuse (Algorithm 1).
+
+Each call to :meth:`Agent.decide` is one trip through RSeekPlan up to the execution of
+``a0`` (line 14): it decomposes the task list until its first applicable action,
+runs RepairTasksIfNeeded (lines 25-33), restarts with the same state whenever the task
+list was changed (lines 12-13), and finally hands ``a0`` back for the environment to
+execute. The next decision starts from whatever state the environment then reports.
+Executed actions are never backtracked over.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from rhtn.errors import DomainError, RepairLoopError
+from rhtn.htn.domain import Domain
+from rhtn.htn.planner import FirstAction, from_cells, seek_first_action, to_cells
+from rhtn.htn.tasks import Task, check_task
+from rhtn.rebel.decision import (
+    ABANDON,
+    ABANDONED,
+    ACTED,
+    FAILED,
+    IDLE,
+    OVERRIDDEN,
+    REPAIRED,
+    UNCHANGED,
+    Decision,
+    DirectiveEvent,
+)
+from rhtn.rebel.directives import IMMEDIATE, PROJECTED, Discrepancy
+from rhtn.rebel.policies import Adaptive, Policy
+from rhtn.rebel.repairs import Abandon
+
+
+class Agent:
+    """One online R-HTN agent acting in a domain under a policy.
+
+    Args:
+        domain: the HTN domain with its directives and repairs.
+        policy: :class:`~rhtn.rebel.policies.Compliant`, ``Nonadaptive``, ``Adaptive``
+            (the default) or a policy of your own.
+        name: the agent's name, passed to directive predicates and used in sentences.
+        tasks: the initial task list.
+        max_repairs: how many times one decision may change the task list before
+            :class:`~rhtn.errors.RepairLoopError` is raised (a repair that never settles).
+        max_expansions: a per-decision planning budget, or None.
+
+    >>> from rhtn.htn import Domain
+    >>> d = Domain("line")
+    >>> d.add_action(lambda x: x + 1, name="right")
+    >>> d.add_method("go", lambda x, g: [("right",), ("go", g)] if x < g else None)
+    >>> d.add_method("go", lambda x, g: [] if x == g else None)
+    >>> agent = Agent(d, tasks=[("go", 2)])
+    >>> agent.decide(0).action, agent.decide(1).action, agent.decide(2).status
+    (('right',), ('right',), 'idle')
+    """
+
+    def __init__(
+        self,
+        domain: Domain,
+        policy: Policy | None = None,
+        *,
+        name: Any = None,
+        tasks: Sequence[Task] = (),
+        max_repairs: int = 100,
+        max_expansions: int | None = None,
+    ) -> None:
+        self.domain = domain
+        self.policy = policy if policy is not None else Adaptive()
+        self.policy.check(domain)
+        self.name = name
+        self.max_repairs = max_repairs
+        self.max_expansions = max_expansions
+        self._cells: Any = None
+        self._serial = 0
+        self._overrides: dict[str, list[tuple[Task | None, str]]] = {}
+        self.assign(tasks)
+
+    def __repr__(self) -> str:
+        return f"Agent({self.name!r}, {self.policy!r}, tasks={self.tasks!r})"
+
+    @property
+    def tasks(self) -> list[Task]:
+        """The agent's current task list (a copy)."""
+        return from_cells(self._cells)
+
+    @property
+    def idle(self) -> bool:
+        """True when the agent has no task left."""
+        return self._cells is None
+
+    def assign(self, tasks: Sequence[Task]) -> None:
+        """Replace the agent's task list: the user gives it a new command."""
+        self._cells = to_cells(check_task(t, f"the tasks assigned to agent {self.name}")
+                               for t in tasks)
+
+    def override(self, directive: str, task: Task | None = None, *, by: str = "user") -> None:
+        """Let ``directive`` be violated while this agent works on ``task`` (any task if None).
+
+        The agent then proceeds where it would have refused, and its decision records the
+        override and ``by`` whom (the paper's *controllable* rebel, Section 8).
+        """
+        if not any(d.name == directive for d in self.domain.directives):
+            raise DomainError(
+                f"domain {self.domain.name!r} has no directive {directive!r} to override"
+            )
+        self._overrides.setdefault(directive, []).append((task, by))
+
+    def clear_overrides(self) -> None:
+        """Withdraw every override given to this agent."""
+        self._overrides.clear()
+
+    def decide(self, state: Any, tick: int | None = None) -> Decision:
+        """Take one online decision in ``state``: the next action to execute, and why."""
+        self._serial += 1
+        events: list[DirectiveEvent] = []
+        heeds = self.policy.heeds_directives and bool(self.domain.directives)
+        for _ in range(self.max_repairs + 1):
+            if self._cells is None:
+                return Decision(self.name, IDLE, None, (), tuple(events), tick)
+            task = self._cells[0]
+            found = seek_first_action(
+                self.domain, state, self._cells, serial=self._serial,
+                max_expansions=self.max_expansions,
+            )
+            if found is None:
+                self._cells = None
+                return Decision(self.name, FAILED, None, (), tuple(events), tick, task)
+            action = found.action
+            if heeds:
+                discrepancy = self._discrepancy(state, found, events)
+                if discrepancy is not None:
+                    tasks = [action, *from_cells(found.rest)]
+                    response = self.policy.respond(self.domain, discrepancy, state, tasks)
+                    if response is None or isinstance(response, Abandon):
+                        response = response or Abandon()
+                        events.append(_event(discrepancy, ABANDON, note=response.note,
+                                             alternatives=response.alternatives))
+                        self._cells = None
+                        return Decision(self.name, ABANDONED, None, _chain(found.node),
+                                        tuple(events), tick, task)
+                    new_tasks = list(response.tasks) if not isinstance(response, list) else [
+                        check_task(t, "the policy's repair") for t in response
+                    ]
+                    replacement = getattr(response, "replacement", None)
+                    if new_tasks != tasks:
+                        events.append(_event(
+                            discrepancy, REPAIRED, replacement=replacement,
+                            alternatives=getattr(response, "alternatives", ()),
+                            note=getattr(response, "note", ""), tasks=tuple(new_tasks)))
+                        self._cells = to_cells(new_tasks)
+                        continue
+                    events.append(_event(discrepancy, UNCHANGED))
+            self._cells = found.rest
+            return Decision(self.name, ACTED, action, _chain(found.node), tuple(events), tick,
+                            task)
+        raise RepairLoopError(
+            f"agent {self.name}: the repairs changed the task list {self.max_repairs} times in "
+            f"one decision without settling; last events: "
+            + "; ".join(e.sentence(self.name, self.domain.format_task) for e in events[-3:])
+        )
+
+    def explain(self, decision: Decision) -> str:
+        """The decision as a sentence, with this agent's domain's task names."""
+        return decision.sentence(self.domain.format_task)
+
+    def _discrepancy(
+        self, state: Any, found: FirstAction, events: list[DirectiveEvent]
+    ) -> Discrepancy | None:
+        """RepairTasksIfNeeded's checks (lines 26-31): every directive on s, then on a0(s)."""
+        action = found.action
+        for kind, checked in ((IMMEDIATE, state), (PROJECTED, found.projected)):
+            for directive in self.domain.directives:
+                witness = directive.predicate(checked, self.name)
+                if not witness:
+                    continue
+                discrepancy = Discrepancy(kind, directive, witness, self.name, action)
+                by = self._overridden_by(directive.name, _chain(found.node))
+                if by is None:
+                    return discrepancy
+                events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
+        return None
+
+    def _overridden_by(self, directive: str, chain: tuple[tuple[Task, Any], ...]) -> str | None:
+        """Who overrode ``directive`` for the task being worked on, or None."""
+        grants = self._overrides.get(directive)
+        if not grants:
+            return None
+        current = self.tasks
+        for task, by in grants:
+            if task is None or task in current or any(task == t for t, _ in chain):
+                return by
+        return None
+
+
+def _chain(node: Any) -> tuple[tuple[Task, str | None], ...]:
+    """The tasks and methods from the top task of this decision down to ``node``."""
+    serial = node[3]
+    chain = [(node[0], node[1])]
+    parent = node[2]
+    while parent is not None and parent[3] == serial:
+        chain.append((parent[0], parent[1]))
+        parent = parent[2]
+    chain.reverse()
+    return tuple(chain)
+
+
+def _event(discrepancy: Discrepancy, response: str, **details: Any) -> DirectiveEvent:
+    return DirectiveEvent(
+        kind=discrepancy.kind,
+        directive=discrepancy.directive.name,
+        witness=discrepancy.witness,
+        violation=discrepancy.violation(),
+        action=discrepancy.action,
+        response=response,
+        **details,
+    )

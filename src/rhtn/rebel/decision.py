@@ -1,0 +1,166 @@
+"""A decision is a value: what one agent did at one step of online planning, and why.
+
+Traces, explanations, metrics and the replay page are all read from :class:`Decision`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from rhtn.htn.tasks import Task, TaskFormatter, format_task
+
+ACTED = "acted"
+"""The agent chose an action for the environment to execute."""
+IDLE = "idle"
+"""The agent had no task: nothing to do."""
+ABANDONED = "abandoned"
+"""The agent gave up its task list after a D-discrepancy."""
+FAILED = "failed"
+"""No method sequence led to an applicable action; the task list was dropped."""
+
+REPAIRED = "repaired"
+ABANDON = "abandoned"
+OVERRIDDEN = "overridden"
+UNCHANGED = "unchanged"
+
+
+@dataclass(frozen=True, slots=True)
+class DirectiveEvent:
+    """One D-discrepancy met during a decision and what the agent did about it.
+
+    Attributes:
+        kind: ``"immediate"`` or ``"projected"``.
+        directive: the violated directive's name.
+        witness: what its predicate returned (e.g. the red zone's number).
+        violation: the phrase for it: ``"it would enter red zone 7"``.
+        action: the action the agent was about to take (``a0``).
+        response: ``"repaired"``, ``"abandoned"``, ``"overridden"`` or ``"unchanged"``
+            (the repair kept the task list, so the action went ahead).
+        replacement: the action the repair put in place of ``action``, if any.
+        alternatives: what the repair considered, as ``(action, score)`` pairs or actions.
+        note: the repair's or abandonment's reason, e.g. ``"9 steps from pink instead of 11"``.
+        overridden_by: who overrode the directive, for ``"overridden"``.
+        tasks: the task list the repair produced.
+    """
+
+    kind: str
+    directive: str
+    witness: Any
+    violation: str
+    action: Task
+    response: str
+    replacement: Task | None = None
+    alternatives: tuple[Any, ...] = ()
+    note: str = ""
+    overridden_by: str | None = None
+    tasks: tuple[Task, ...] = ()
+
+    def sentence(self, agent: Any, fmt: TaskFormatter = format_task) -> str:
+        """This event as one plain sentence."""
+        act = fmt(self.action)
+        label = f"{self.kind} D-discrepancy"
+        who = _agent_label(agent)
+        if self.response == OVERRIDDEN:
+            return (
+                f"{who} went ahead with {act} although {self.violation} ({label}): "
+                f"{self.directive} was overridden by {self.overridden_by}"
+            )
+        if self.kind == "immediate":
+            head = f"{who} stopped before {act}: {self.violation} ({label})"
+        else:
+            head = f"{who} refused {act}: {self.violation} ({label})"
+        if self.response == REPAIRED:
+            if self.replacement is not None:
+                tail = f"took {fmt(self.replacement)} instead"
+            else:
+                tail = "repaired its task list to " + ", ".join(fmt(t) for t in self.tasks)
+            return f"{head}; {tail}" + (f", {self.note}" if self.note else "")
+        if self.response == ABANDON:
+            return f"{head}; abandoned its task" + (f": {self.note}" if self.note else "")
+        return f"{head}; its repair kept the plan, so it went ahead"
+
+    def to_dict(self, fmt: TaskFormatter = format_task) -> dict[str, Any]:
+        """A JSON-ready dict of this event."""
+        return {
+            "kind": self.kind,
+            "directive": self.directive,
+            "witness": self.witness,
+            "violation": self.violation,
+            "action": list(self.action),
+            "response": self.response,
+            "replacement": None if self.replacement is None else list(self.replacement),
+            "alternatives": [list(a) if isinstance(a, tuple) else a for a in self.alternatives],
+            "note": self.note,
+            "overridden_by": self.overridden_by,
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class Decision:
+    """What one agent decided at one step, and why.
+
+    Attributes:
+        agent: the agent's name.
+        status: :data:`ACTED`, :data:`IDLE`, :data:`ABANDONED` or :data:`FAILED`.
+        action: the action for the environment to execute, or None.
+        chain: the tasks and methods that produced ``action``, from the top task down to
+            the action: ``((("reach", 3, "pink"), "navigate_distant"), (("down", 3), None))``.
+        events: the D-discrepancies met and how each was handled, in order.
+        tick: the environment's tick, when the caller gave one.
+        task: the task the agent was working on (the first one on its list).
+    """
+
+    agent: Any
+    status: str
+    action: Task | None
+    chain: tuple[tuple[Task, str | None], ...] = ()
+    events: tuple[DirectiveEvent, ...] = ()
+    tick: int | None = None
+    task: Task | None = None
+
+    @property
+    def refused(self) -> bool:
+        """True when the agent met a D-discrepancy that it did not let through."""
+        return any(e.response != OVERRIDDEN for e in self.events)
+
+    @property
+    def overridden(self) -> bool:
+        """True when a user override let a violating action through."""
+        return any(e.response == OVERRIDDEN for e in self.events)
+
+    def sentence(self, fmt: TaskFormatter = format_task) -> str:
+        """The decision as plain sentences, e.g.
+
+        "agent 3 refused down(3): it would enter red zone 7 (projected D-discrepancy);
+        took left(3) instead, 9 steps from pink instead of 11".
+        """
+        who = _agent_label(self.agent)
+        parts = [event.sentence(self.agent, fmt) for event in self.events]
+        if self.status == IDLE:
+            parts.append(f"{who} has nothing to do")
+        elif self.status == FAILED:
+            what = fmt(self.task) if self.task else "its tasks"
+            parts.append(f"{who} found no applicable decomposition for {what} and dropped it")
+        elif self.status == ACTED and not self.events:
+            for_what = f" for {fmt(self.chain[0][0])}" if len(self.chain) > 1 else ""
+            parts.append(f"{who} did {fmt(self.action)}{for_what}")  # type: ignore[arg-type]
+        return "; then ".join(parts)
+
+    def to_dict(self, fmt: TaskFormatter = format_task) -> dict[str, Any]:
+        """A JSON-ready dict of this decision, its sentence included."""
+        return {
+            "type": "decision",
+            "tick": self.tick,
+            "agent": self.agent,
+            "status": self.status,
+            "action": None if self.action is None else list(self.action),
+            "task": None if self.task is None else list(self.task),
+            "chain": [[list(task), method] for task, method in self.chain],
+            "events": [e.to_dict(fmt) for e in self.events],
+            "sentence": self.sentence(fmt),
+        }
+
+
+def _agent_label(agent: Any) -> str:
+    return "the agent" if agent is None else f"agent {agent}"

@@ -1,0 +1,122 @@
+"""The agent variants of the paper as values: Compliant, Nonadaptive and Adaptive.
+
+A policy decides what an agent does about a D-discrepancy. Plug in your own by
+subclassing :class:`Policy` and overriding :meth:`Policy.respond`.
+"""
+
+from __future__ import annotations
+
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Any
+
+from rhtn.errors import ConfigError, DomainError
+from rhtn.htn.tasks import Task
+from rhtn.rebel.directives import IMMEDIATE, Discrepancy
+from rhtn.rebel.repairs import Abandon, Response, as_response
+
+if TYPE_CHECKING:
+    from rhtn.htn.domain import Domain
+
+
+class Policy:
+    """How an agent responds to D-discrepancies.
+
+    ``heeds_directives`` False means directives are never checked (Compliant).
+    :meth:`respond` gets the discrepancy, the current state and the task list
+    ``(a0, t1, ..., tn)``, and returns a :class:`~rhtn.rebel.repairs.Repair` (or a plain
+    task list) to go on with, or an :class:`~rhtn.rebel.repairs.Abandon` (or None).
+    """
+
+    name = "policy"
+    heeds_directives = True
+
+    def check(self, domain: Domain) -> None:
+        """Raise :class:`DomainError` if ``domain`` lacks what this policy needs."""
+
+    def respond(
+        self, domain: Domain, discrepancy: Discrepancy, state: Any, tasks: list[Task]
+    ) -> Response | list[Task] | None:
+        """Answer a D-discrepancy; the base policy abandons."""
+        return Abandon()
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}()"
+
+    def __eq__(self, other: object) -> bool:
+        return type(self) is type(other)
+
+    def __hash__(self) -> int:
+        return hash(type(self))
+
+
+class Compliant(Policy):
+    """Ignores directives: plans and acts on the HTN domain alone (paper Section 3)."""
+
+    name = "compliant"
+    heeds_directives = False
+
+
+class Nonadaptive(Policy):
+    """On any D-discrepancy, immediate or projected, abandons its task and awaits a new one."""
+
+    name = "nonadaptive"
+
+    def respond(
+        self, domain: Domain, discrepancy: Discrepancy, state: Any, tasks: list[Task]
+    ) -> Response:
+        """Abandon the task list."""
+        return Abandon("it abandons its task and awaits a new one")
+
+
+class Adaptive(Policy):
+    """Repairs its task list with the domain's repair procedures and goes on.
+
+    Immediate discrepancies go to the domain's ``repair_state``, projected ones to its
+    ``repair_effect`` (Algorithm 1, lines 28 and 31). A repair that finds no alternative
+    abandons.
+    """
+
+    name = "adaptive"
+
+    def check(self, domain: Domain) -> None:
+        """Adaptive needs both repair procedures on the domain."""
+        missing = [
+            name
+            for name, fn in (
+                ("repair_state", domain.repair_state_fn),
+                ("repair_effect", domain.repair_effect_fn),
+            )
+            if fn is None
+        ]
+        if missing:
+            raise DomainError(
+                f"domain {domain.name!r} has no {' and no '.join(missing)} procedure; an "
+                f"Adaptive agent needs both (register them with @domain.repair_state and "
+                f"@domain.repair_effect)"
+            )
+
+    def respond(
+        self, domain: Domain, discrepancy: Discrepancy, state: Any, tasks: list[Task]
+    ) -> Response:
+        """Call the domain's repair for this kind of discrepancy."""
+        if discrepancy.kind == IMMEDIATE:
+            fn, where = domain.repair_state_fn, "repair_state"
+        else:
+            fn, where = domain.repair_effect_fn, "repair_effect"
+        assert fn is not None  # check() ran when the agent was made
+        return as_response(fn(discrepancy, state, tasks), f"{domain.name}.{where}")
+
+
+POLICIES: MappingProxyType[str, type[Policy]] = MappingProxyType(
+    {"compliant": Compliant, "nonadaptive": Nonadaptive, "adaptive": Adaptive}
+)
+
+
+def policy_named(name: str) -> Policy:
+    """The built-in policy called ``name`` (``compliant``, ``nonadaptive``, ``adaptive``)."""
+    try:
+        return POLICIES[name]()
+    except KeyError:
+        raise ConfigError(
+            f"unknown agent {name!r}; choose one of {', '.join(POLICIES)}"
+        ) from None

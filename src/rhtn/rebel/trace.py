@@ -1,0 +1,100 @@
+"""JSON Lines traces: one record a line, decisions and whatever else a world adds.
+
+A trace line is a JSON object with a ``"type"`` key; decisions are written with
+``"type": "decision"`` (see :meth:`rhtn.rebel.decision.Decision.to_dict`). Worlds add
+their own records (``"episode"``, ``"tick"``) to the same file.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO, Any
+
+from rhtn.errors import RhtnError
+from rhtn.htn.tasks import TaskFormatter, format_task
+from rhtn.rebel.decision import Decision
+
+
+class TraceError(RhtnError, ValueError):
+    """A trace file that cannot be read: names the file, the line and what is wrong."""
+
+
+class TraceWriter:
+    """Write decisions (and other records) to a JSON Lines file, one object a line.
+
+    Use as a context manager; lines are flushed on close, so a reader sees whole lines.
+
+    >>> import io
+    >>> out = io.StringIO()
+    >>> w = TraceWriter(out)
+    >>> w.write_record({"type": "note", "text": "hello"})
+    >>> out.getvalue()
+    '{"type": "note", "text": "hello"}\\n'
+    """
+
+    def __init__(self, target: str | Path | IO[str], fmt: TaskFormatter = format_task) -> None:
+        if isinstance(target, str | Path):
+            self._file: IO[str] = open(target, "w", encoding="utf-8")  # noqa: SIM115
+            self._owned = True
+        else:
+            self._file = target
+            self._owned = False
+        self.fmt = fmt
+
+    def write(self, decision: Decision) -> None:
+        """Append one decision."""
+        self.write_record(decision.to_dict(self.fmt))
+
+    def write_record(self, record: dict[str, Any]) -> None:
+        """Append one JSON object (it must have a ``"type"``)."""
+        self._file.write(json.dumps(record, default=_jsonable) + "\n")
+
+    def close(self) -> None:
+        """Flush, and close the file if this writer opened it."""
+        self._file.flush()
+        if self._owned:
+            self._file.close()
+
+    def __enter__(self) -> TraceWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def read_trace(path: str | Path) -> list[dict[str, Any]]:
+    """Read a JSON Lines trace; raise :class:`TraceError` naming the line that is wrong."""
+    return list(iter_trace(path))
+
+
+def iter_trace(path: str | Path) -> Iterator[dict[str, Any]]:
+    """Yield the records of a JSON Lines trace one by one (blank lines are skipped)."""
+    path = Path(path)
+    try:
+        handle = path.open(encoding="utf-8")
+    except OSError as err:
+        raise TraceError(f"cannot read trace {path}: {err.strerror}") from None
+    with handle:
+        for number, line in enumerate(handle, 1):
+            if not line.strip():
+                continue
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError as err:
+                raise TraceError(
+                    f"{path}, line {number}: not valid JSON ({err.msg} at column {err.colno})"
+                ) from None
+            if not isinstance(record, dict) or not isinstance(record.get("type"), str):
+                raise TraceError(
+                    f"{path}, line {number}: a trace record is a JSON object with a string "
+                    f"'type' field"
+                )
+            yield record
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, set | frozenset):
+        return sorted(value)
+    return str(value)
