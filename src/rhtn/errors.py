@@ -8,7 +8,7 @@ class RhtnError(Exception):
 
 
 class DomainError(RhtnError):
-    """A domain is malformed: a bad task, an undeclared task, a method or action breaking its contract."""
+    """A malformed domain: a bad or undeclared task, a method or action breaking its contract."""
 
 
 class BudgetExceeded(RhtnError):

@@ -198,6 +198,7 @@ def _search(
     # Choice point: (task, parent, rest, state, plan length, node count, next method index).
     choices: list[tuple[Any, ...]] = []
     expansions = 0
+    next_check = _TIME_CHECK_EVERY
     # (task, parent, rest, method index) of a compound task to resume after backtracking.
     resume: tuple[Any, ...] | None = None
 
@@ -212,7 +213,9 @@ def _search(
                 expansions += 1
                 new_state = fn(state, *task[1:])
                 if new_state is not None and new_state is not False:
-                    if type(new_state) is not state_type and not isinstance(new_state, state_type):
+                    if new_state is True or (
+                        type(new_state) is not state_type and not isinstance(new_state, state_type)
+                    ):
                         raise DomainError(
                             f"domain {domain.name!r}: action {name!r} returned {new_state!r} "
                             f"for {task!r}; an action returns a new state (like the "
@@ -251,7 +254,8 @@ def _search(
                 raise BudgetExceeded(
                     "max_expansions", limit, limit, time.perf_counter() - started
                 )
-            if deadline is not None and expansions % _TIME_CHECK_EVERY == 0:
+            if deadline is not None and expansions >= next_check:
+                next_check = expansions + _TIME_CHECK_EVERY
                 now = time.perf_counter()
                 if now > deadline:
                     raise BudgetExceeded("time_limit", time_limit, expansions, now - started)
@@ -301,7 +305,7 @@ def _backtrack(choices: list[tuple[Any, ...]]) -> tuple[Any, ...] | None:
 def _undeclared(domain: Domain, task: Task, parent: Any) -> DomainError:
     origin = "the initial task list"
     if parent is not None:
-        origin = f"method {parent[1]!r} of {parent[0]!r}"
+        origin = f"method {parent[1]!r} for {parent[0]!r}"
     return DomainError(
         f"domain {domain.name!r}: task {task[0]!r} (in {task!r}, from {origin}) is neither an "
         f"action nor a compound task with methods"

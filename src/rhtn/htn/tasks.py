@@ -19,7 +19,7 @@ def is_task(obj: object) -> bool:
 
 
 def check_task(obj: object, where: str) -> Task:
-    """Return ``obj`` if it is a task, else raise :class:`DomainError` saying ``where`` it came from.
+    """Return ``obj`` if it is a task, else raise :class:`DomainError` naming ``where``.
 
     >>> check_task(("up", 3), "the initial task list")
     ('up', 3)

@@ -1,0 +1,156 @@
+"""The offline planner: decomposition order, backtracking, budgets, big plans, the tree."""
+
+from __future__ import annotations
+
+import sys
+
+import pytest
+
+import rhtn
+from gridworld import make_domain, parse
+from rhtn.htn.planner import from_cells, seek_first_action, to_cells
+
+
+def counter_domain() -> rhtn.Domain:
+    d = rhtn.Domain("counter")
+
+    @d.action
+    def inc(state: int) -> int:
+        return state + 1
+
+    @d.method("count_to")
+    def more(state: int, goal: int):
+        return [("inc",), ("count_to", goal)] if state < goal else None
+
+    @d.method("count_to")
+    def done(state: int, goal: int):
+        return [] if state == goal else None
+
+    return d
+
+
+def test_navigate_distant_then_close_reach_the_goal_vertically_first():
+    state = parse(
+        """
+        A...
+        ....
+        ...G
+        """
+    )
+    plan = rhtn.find_plan(make_domain(), state, [("reach", 0, state.grid.goal)])
+    assert plan == [("down", 0), ("down", 0), ("right", 0), ("right", 0), ("right", 0)]
+
+
+def test_navigate_distant_does_not_apply_next_to_the_goal_and_close_does():
+    state = parse("AG..")
+    d = make_domain()
+    distant, close = d.methods_for("reach")
+    assert distant.fn(state, 0, (1, 0)) is None
+    assert close.fn(state, 0, (1, 0)) == [("right", 0)]
+    assert close.fn(state, 0, (3, 0)) is None
+
+
+def test_empty_task_list_is_trivially_solved_with_an_empty_plan():
+    assert rhtn.find_plan(counter_domain(), 0, []) == []
+
+
+def test_unsolvable_problem_returns_none():
+    assert rhtn.find_plan(counter_domain(), 5, [("count_to", 3)]) is None
+
+
+def test_second_method_succeeds_after_first_methods_subtree_fails_after_an_action():
+    d = rhtn.Domain("backtrack")
+    d.add_action(lambda s: s + "a", name="a")
+    d.add_action(lambda s: s + "b", name="b")
+    d.add_action(lambda s: s + "c" if s.endswith("b") else None, name="needs_b")
+    d.add_method("top", lambda s: [("a",), ("needs_b",)], name="via_a")
+    d.add_method("top", lambda s: [("b",), ("needs_b",)], name="via_b")
+    assert rhtn.find_plan(d, "", [("top",)]) == [("b",), ("needs_b",)]
+
+
+def test_backtracking_reaches_into_an_earlier_task_when_a_later_one_fails():
+    d = rhtn.Domain("chrono")
+    d.add_action(lambda s, x: (*s, x), name="put")
+    d.add_method("pick", lambda s: [("put", 1)], name="one")
+    d.add_method("pick", lambda s: [("put", 2)], name="two")
+    d.add_method("check", lambda s: [] if s[-1] == 2 else None, name="is_two")
+    assert rhtn.find_plan(d, (), [("pick",), ("check",)]) == [("put", 2)]
+
+
+def test_action_that_leaves_the_state_unchanged_stays_in_the_plan():
+    d = counter_domain()
+    d.add_action(lambda s: s, name="wait")
+    d.add_method("idle", lambda s: [("wait",), ("wait",)])
+    assert rhtn.find_plan(d, 0, [("idle",)]) == [("wait",), ("wait",)]
+
+
+def test_methods_are_evaluated_lazily_one_at_a_time():
+    calls = []
+    d = rhtn.Domain("lazy")
+    d.add_action(lambda s: s, name="noop")
+    d.add_method("t", lambda s: calls.append("first") or [("noop",)], name="first")
+    d.add_method("t", lambda s: calls.append("second") or [("noop",)], name="second")
+    rhtn.find_plan(d, 0, [("t",)])
+    assert calls == ["first"]
+
+
+def test_plan_of_100000_actions_under_the_default_recursion_limit():
+    assert sys.getrecursionlimit() <= 10_000
+    plan = rhtn.find_plan(counter_domain(), 0, [("count_to", 100_000)])
+    assert plan is not None and len(plan) == 100_000
+
+
+def test_expansion_budget_raises_naming_the_budget_and_the_count():
+    with pytest.raises(rhtn.BudgetExceeded) as info:
+        rhtn.find_plan(counter_domain(), 0, [("count_to", 1000)], max_expansions=50)
+    assert info.value.budget == "max_expansions"
+    assert info.value.expansions == 50
+    assert "max_expansions=50 ran out after 50 expansions" in str(info.value)
+
+
+def test_time_budget_raises_naming_the_time_limit():
+    with pytest.raises(rhtn.BudgetExceeded) as info:
+        rhtn.find_plan(counter_domain(), 0, [("count_to", 10**7)], time_limit=0.01)
+    assert info.value.budget == "time_limit"
+    assert info.value.expansions > 0
+    assert "time_limit=0.01 ran out after" in str(info.value)
+
+
+def test_decompose_returns_the_tree_of_tasks_and_methods():
+    result = rhtn.decompose(counter_domain(), 0, [("count_to", 2)])
+    assert result is not None
+    (root,) = result.roots
+    assert (root.task, root.method) == (("count_to", 2), "more")
+    assert [c.task for c in root.children] == [("inc",), ("count_to", 2)]
+    inner = root.children[1]
+    assert inner.method == "more"
+    assert inner.children[1].method == "done" and inner.children[1].children == []
+    assert result.plan == [("inc",), ("inc",)]
+    assert result.state == 2
+    assert "[more]" in result.explain()
+
+
+def test_tree_drops_the_branches_that_were_backtracked_over():
+    d = rhtn.Domain("backtrack")
+    d.add_action(lambda s: s + "a", name="a")
+    d.add_action(lambda s: s + "c" if s.endswith("b") else None, name="needs_b")
+    d.add_action(lambda s: s + "b", name="b")
+    d.add_method("top", lambda s: [("a",), ("needs_b",)], name="via_a")
+    d.add_method("top", lambda s: [("b",), ("needs_b",)], name="via_b")
+    result = rhtn.decompose(d, "", [("top",)])
+    assert [(r.task, r.method) for r in result.roots] == [(("top",), "via_b")]
+    assert [c.task for c in result.roots[0].children] == [("b",), ("needs_b",)]
+
+
+def test_seek_first_action_stops_at_the_first_applicable_action():
+    found = seek_first_action(counter_domain(), 0, to_cells([("count_to", 3)]))
+    assert found.action == ("inc",)
+    assert found.projected == 1
+    assert from_cells(found.rest) == [("count_to", 3)]
+
+
+def test_planner_never_copies_the_state_it_is_given():
+    state = parse("A..G")
+    plan = rhtn.find_plan(make_domain(), state, [("reach", 0, (3, 0))])
+    assert plan == [("right", 0)] * 3
+    assert state.pos == ((0, 0),)

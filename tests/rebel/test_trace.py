@@ -1,0 +1,37 @@
+"""JSON Lines traces: writing decisions, reading them back, refusing bad lines."""
+
+import json
+
+import pytest
+
+from rhtn.rebel.decision import Decision
+from rhtn.rebel.trace import TraceError, TraceWriter, read_trace
+
+
+def test_trace_round_trips_decisions_and_records(tmp_path):
+    path = tmp_path / "t.jsonl"
+    with TraceWriter(path) as writer:
+        writer.write_record({"type": "episode", "seed": 7})
+        writer.write(Decision(3, "acted", ("up", 3), tick=0))
+    records = read_trace(path)
+    assert [r["type"] for r in records] == ["episode", "decision"]
+    assert records[1]["sentence"] == "agent 3 did up(3)"
+
+
+def test_reading_a_bad_line_names_the_file_and_line(tmp_path):
+    path = tmp_path / "t.jsonl"
+    path.write_text(json.dumps({"type": "episode"}) + "\n{oops\n")
+    with pytest.raises(TraceError, match=r"t.jsonl, line 2: not valid JSON"):
+        read_trace(path)
+
+
+def test_a_record_without_a_type_is_refused(tmp_path):
+    path = tmp_path / "t.jsonl"
+    path.write_text("[1, 2]\n")
+    with pytest.raises(TraceError, match="line 1: a trace record is a JSON object"):
+        read_trace(path)
+
+
+def test_a_missing_trace_is_a_clear_error(tmp_path):
+    with pytest.raises(TraceError, match="cannot read trace"):
+        read_trace(tmp_path / "nope.jsonl")
