@@ -154,3 +154,8 @@ def test_planner_never_copies_the_state_it_is_given():
     plan = rhtn.find_plan(make_domain(), state, [("reach", 0, (3, 0))])
     assert plan == [("right", 0)] * 3
     assert state.pos == ((0, 0),)
+
+
+def test_seek_first_action_reports_tasks_that_decompose_to_nothing():
+    found = seek_first_action(counter_domain(), 3, to_cells([("count_to", 3)]))
+    assert found.action is None and found.projected == 3 and found.rest is None

@@ -233,3 +233,11 @@ def test_decisions_are_frozen_values():
     decision = agent.decide(state)
     with pytest.raises(AttributeError):
         decision.action = ("up", 3)
+
+
+def test_an_agent_whose_task_is_already_achieved_is_idle():
+    state = parse("A.G")
+    d = make_domain()
+    d.add_method("stay_put", lambda s, agent: [])
+    agent = rhtn.Agent(d, rhtn.Adaptive(), name=0, tasks=[("stay_put", 0)])
+    assert agent.decide(state).status == IDLE and agent.idle

@@ -90,9 +90,13 @@ class Decomposition:
 
 @dataclass(frozen=True, slots=True)
 class FirstAction:
-    """What online planning found: the first applicable action ``a0`` and what follows it."""
+    """What online planning found: the first applicable action ``a0`` and what follows it.
 
-    action: Task
+    ``action`` is None when the task list decomposed to nothing at all (the tasks are
+    already achieved); ``projected`` is then the unchanged state.
+    """
+
+    action: Task | None
     projected: Any
     rest: Any
     node: Node
@@ -156,8 +160,9 @@ def seek_first_action(
     """Decompose the linked task list ``cells`` until its first applicable action.
 
     This is RSeekPlan up to line 10 of Algorithm 1, with backtracking among the methods
-    tried on the way. Returns None when no method sequence yields an applicable action;
-    when ``cells`` is empty, returns None as well (callers check emptiness first).
+    tried on the way. Returns None when no method sequence yields an applicable action,
+    and a :class:`FirstAction` whose ``action`` is None when the tasks decompose to
+    nothing (already achieved).
     ``serial`` stamps the tree nodes this call creates, so a caller can tell them apart
     from nodes made by earlier calls.
     """
@@ -205,6 +210,9 @@ def _search(
     while True:
         if resume is None:
             if cells is None:
+                if first_action_only:
+                    # Every remaining task decomposed to nothing: done, with no action.
+                    return None, state, None, None, expansions
                 return plan, state, expansions, nodes
             task, parent, rest = cells
             name = task[0]

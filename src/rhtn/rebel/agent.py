@@ -129,6 +129,9 @@ class Agent:
                 self._cells = None
                 return Decision(self.name, FAILED, None, (), tuple(events), tick, task)
             action = found.action
+            if action is None:
+                self._cells = None
+                return Decision(self.name, IDLE, None, (), tuple(events), tick, task)
             if heeds:
                 discrepancy = self._discrepancy(state, found, events)
                 if discrepancy is not None:
