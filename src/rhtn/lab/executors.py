@@ -1,0 +1,198 @@
+"""Run chunks of episodes serially, on a local process pool, or on a Ray cluster.
+
+Every backend runs the same function on the same chunks, :func:`run_chunk`, and hands
+each finished chunk's rows to a callback in the calling process: only the parent ever
+writes the results file. Chunks are large enough (up to :data:`MAX_CHUNK` episodes) that
+the cost of shipping a task is small next to running it, and at most a few per worker
+are in flight, so memory stays bounded and a killed run loses little.
+
+The episode function must be picklable (a top-level function, such as
+:func:`rhtn.run_episode`) with the signature ``fn(world, agent, p, seed, **config)``.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from typing import Any
+
+from rhtn.errors import ConfigError
+from rhtn.lab.grid import EpisodeSpec
+from rhtn.lab.store import episode_row
+
+#: The backends :func:`run_chunks` knows.
+BACKENDS: tuple[str, ...] = ("serial", "process", "ray")
+#: The most episodes in one chunk: one task of a worker, one transaction of the store.
+MAX_CHUNK = 200
+# Chunks in flight per worker: enough to keep every worker busy while the parent writes.
+_IN_FLIGHT_PER_WORKER = 2
+
+EpisodeFn = Callable[..., Mapping[str, Any]]
+RowsCallback = Callable[[list[dict[str, Any]]], None]
+
+
+def run_chunk(
+    episode_fn: EpisodeFn,
+    specs: Sequence[EpisodeSpec],
+    config_hashes: Mapping[str, str],
+    overrides: Mapping[str, Mapping[str, Any]],
+) -> list[dict[str, Any]]:
+    """Run every episode of ``specs`` in order; returns their store rows.
+
+    ``overrides[world]`` are the configuration keywords passed to the episode function;
+    ``config_hashes[world]`` is recorded in each row.
+    """
+    rows = []
+    for spec in specs:
+        result = episode_fn(
+            spec.world, spec.agent, spec.p_value, spec.seed, **overrides.get(spec.world, {})
+        )
+        rows.append(episode_row(spec, result, config_hashes[spec.world]))
+    return rows
+
+
+def chunk_size(episodes: int, workers: int, limit: int | None = None) -> int:
+    """Episodes per chunk: about four chunks per worker, at most ``limit`` (default
+    :data:`MAX_CHUNK`), at least one."""
+    limit = MAX_CHUNK if limit is None else limit
+    if limit < 1:
+        raise ConfigError(f"--chunk must be at least 1, got {limit}")
+    return max(1, min(limit, math.ceil(episodes / (4 * max(1, workers)))))
+
+
+def chunked(specs: Sequence[EpisodeSpec], size: int) -> Iterator[list[EpisodeSpec]]:
+    """``specs`` cut into consecutive lists of at most ``size``."""
+    for start in range(0, len(specs), size):
+        yield list(specs[start : start + size])
+
+
+def run_chunks(
+    chunks: Sequence[Sequence[EpisodeSpec]],
+    on_rows: RowsCallback,
+    *,
+    episode_fn: EpisodeFn,
+    config_hashes: Mapping[str, str],
+    overrides: Mapping[str, Mapping[str, Any]] | None = None,
+    backend: str = "process",
+    workers: int = 1,
+    ray_address: str | None = None,
+) -> None:
+    """Run every chunk on ``backend`` and call ``on_rows`` with each chunk's rows as it ends.
+
+    Chunks may finish in any order; ``on_rows`` runs in this process, one chunk at a time.
+
+    Raises:
+        ConfigError: an unknown backend, a worker count below 1, or Ray missing.
+    """
+    if backend not in BACKENDS:
+        raise ConfigError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+    if workers < 1:
+        raise ConfigError(f"--workers must be at least 1, got {workers}")
+    overrides = overrides or {}
+    args = (episode_fn, config_hashes, overrides)
+    if backend == "serial" or (backend == "process" and workers == 1):
+        # One worker gains nothing from a pool but its start-up cost.
+        for chunk in chunks:
+            on_rows(run_chunk(episode_fn, chunk, config_hashes, overrides))
+    elif backend == "process":
+        _run_process_pool(chunks, on_rows, args, workers)
+    else:
+        _run_ray(chunks, on_rows, args, workers, ray_address)
+
+
+def _run_process_pool(
+    chunks: Sequence[Sequence[EpisodeSpec]],
+    on_rows: RowsCallback,
+    args: tuple[EpisodeFn, Mapping[str, str], Mapping[str, Mapping[str, Any]]],
+    workers: int,
+) -> None:
+    """The local process pool backend."""
+    import concurrent.futures as cf
+    import multiprocessing
+
+    episode_fn, config_hashes, overrides = args
+    # fork starts workers in milliseconds, and the sweep's progress bar runs no thread
+    # (see rhtn.lab.progress) that a child could inherit mid-operation. Elsewhere
+    # (macOS, Windows) fork is unsafe or absent, and spawn is the platform's default.
+    method = "fork" if sys.platform.startswith("linux") else "spawn"
+    context = multiprocessing.get_context(method)
+    pending_chunks = iter(chunks)
+    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        in_flight: set[cf.Future[list[dict[str, Any]]]] = set()
+        try:
+            while True:
+                while len(in_flight) < workers * _IN_FLIGHT_PER_WORKER:
+                    chunk = next(pending_chunks, None)
+                    if chunk is None:
+                        break
+                    in_flight.add(
+                        pool.submit(run_chunk, episode_fn, chunk, config_hashes, overrides)
+                    )
+                if not in_flight:
+                    return
+                done, in_flight = cf.wait(in_flight, return_when=cf.FIRST_COMPLETED)
+                for future in done:
+                    on_rows(future.result())
+        except BaseException:
+            for future in in_flight:
+                future.cancel()
+            raise
+
+
+def _run_ray(
+    chunks: Sequence[Sequence[EpisodeSpec]],
+    on_rows: RowsCallback,
+    args: tuple[EpisodeFn, Mapping[str, str], Mapping[str, Mapping[str, Any]]],
+    workers: int,
+    ray_address: str | None,
+) -> None:
+    """The Ray backend: chunks as remote tasks on ``ray_address`` or on a local Ray.
+
+    A local Ray is started for the run with ``workers`` CPUs and shut down after it; an
+    already initialised Ray (or a cluster at ``ray_address``) is used as it is.
+    """
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError(
+            "the ray backend needs Ray: pip install 'rhtn[ray]' (or use --backend process)"
+        ) from None
+    started_here = False
+    if not ray.is_initialized():
+        try:
+            if ray_address:
+                ray.init(address=ray_address, logging_level="error", log_to_driver=False)
+            else:
+                ray.init(
+                    num_cpus=workers,
+                    include_dashboard=False,
+                    logging_level="error",
+                    log_to_driver=False,
+                )
+        except (ConnectionError, RuntimeError, ValueError) as err:
+            where = ray_address or "a local Ray instance"
+            raise ConfigError(f"cannot start or reach Ray at {where}: {err}") from None
+        started_here = True
+    try:
+        remote_chunk = ray.remote(run_chunk)
+        episode_fn, config_hashes, overrides = args
+        # Put the shared arguments in the object store once, not once per chunk.
+        shared = [ray.put(a) for a in (episode_fn, config_hashes, overrides)]
+        capacity = max(workers, int(ray.cluster_resources().get("CPU", workers)))
+        pending_chunks = iter(chunks)
+        in_flight: list[Any] = []
+        while True:
+            while len(in_flight) < capacity * _IN_FLIGHT_PER_WORKER:
+                chunk = next(pending_chunks, None)
+                if chunk is None:
+                    break
+                in_flight.append(remote_chunk.remote(shared[0], chunk, shared[1], shared[2]))
+            if not in_flight:
+                return
+            done, in_flight = ray.wait(in_flight, num_returns=1)
+            for ref in done:
+                on_rows(ray.get(ref))
+    finally:
+        if started_here:
+            ray.shutdown()

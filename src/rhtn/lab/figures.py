@@ -1,0 +1,98 @@
+"""The paper's seven figures (Section 6) as PNG files, drawn from stored results.
+
+O-RESCHU: goals, penalty points, D-discrepancies; MONSTER: goals, gold, deaths,
+D-discrepancies. Each has x = the respawn probability p, one line per agent with its 95%
+confidence band, labelled axes, a legend and a title. matplotlib is imported here only,
+through its object API with the Agg canvas: no pyplot, so no global figure state and no
+display is ever touched.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+from rhtn.lab.grid import PAPER_AGENTS
+from rhtn.lab.measures import measure_label, measures_of, world_title
+from rhtn.lab.stats import Cell
+
+#: Width and height of every figure in inches, and its resolution: 800 x 560 pixels.
+FIGURE_INCHES = (8.0, 5.6)
+FIGURE_DPI = 100
+#: The folder of the figures inside a results directory.
+FIGURES_DIR = "figures"
+
+# Fixed colours, so an agent looks the same in every figure.
+_COLOURS = {"compliant": "#d62728", "nonadaptive": "#7f7f7f", "adaptive": "#2ca02c"}
+_MARKERS = {"compliant": "o", "nonadaptive": "s", "adaptive": "^"}
+_WHAT_RESPAWNS = {"oreschu": "red zones", "monster": "monsters"}
+
+
+def figure_name(world: str, measure: str) -> str:
+    """The file name of the figure of ``measure`` in ``world``, e.g. ``oreschu_goals.png``."""
+    return f"{world}_{measure}.png"
+
+
+def _agent_order(agents: set[str]) -> list[str]:
+    """The paper's agents in the paper's order, then any other agent by name."""
+    return [a for a in PAPER_AGENTS if a in agents] + sorted(agents - set(PAPER_AGENTS))
+
+
+def plot_figures(cells: Sequence[Cell], out_dir: str | Path) -> list[Path]:
+    """Draw one PNG per (world, measure) present in ``cells`` into ``out_dir``.
+
+    Returns the paths written, in the paper's order (world by world, measures in the
+    order of :data:`rhtn.lab.measures.WORLD_MEASURES`).
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    worlds = list(dict.fromkeys(cell.world for cell in cells))
+    written = []
+    for world in worlds:
+        for measure in measures_of(world):
+            series = [c for c in cells if c.world == world and c.measure == measure]
+            if not series:
+                continue
+            figure = Figure(figsize=FIGURE_INCHES, dpi=FIGURE_DPI)
+            FigureCanvasAgg(figure)
+            axes = figure.add_subplot()
+            for agent in _agent_order({c.agent for c in series}):
+                points = sorted((float(c.p), c.summary) for c in series if c.agent == agent)
+                xs = [x for x, _ in points]
+                means = [s.mean for _, s in points]
+                colour = _COLOURS.get(agent)
+                axes.plot(
+                    xs,
+                    means,
+                    marker=_MARKERS.get(agent, "o"),
+                    color=colour,
+                    label=agent.capitalize(),
+                )
+                banded = [(x, s) for x, s in points if not math.isnan(s.ci_low)]
+                if banded:
+                    axes.fill_between(
+                        [x for x, _ in banded],
+                        [s.ci_low for _, s in banded],
+                        [s.ci_high for _, s in banded],
+                        color=colour,
+                        alpha=0.18,
+                        linewidth=0,
+                    )
+            respawning = _WHAT_RESPAWNS.get(world, "obstacles")
+            axes.set_xlabel(f"respawn probability p of the {respawning} (per tick)")
+            axes.set_ylabel(measure_label(world, measure))
+            axes.set_title(
+                f"{world_title(world)}: {measure_label(world, measure)} (mean and 95% CI)"
+            )
+            axes.set_ylim(bottom=min(0.0, axes.get_ylim()[0]))
+            axes.grid(True, alpha=0.3)
+            axes.legend(title="agent")
+            figure.tight_layout()
+            path = out_dir / figure_name(world, measure)
+            figure.savefig(path, dpi=FIGURE_DPI)
+            written.append(path)
+    return written

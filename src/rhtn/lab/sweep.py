@@ -1,0 +1,119 @@
+"""A sweep: run the episodes of a grid that the results directory does not hold yet.
+
+:func:`run_sweep` opens (or creates) ``DIR/results.sqlite``, checks that the file was
+made under the same world configurations and base seed (refusing it otherwise, before
+writing anything), runs only the missing episodes on the chosen backend, and stores each
+finished chunk in one transaction. Running it again after a kill completes the grid; a
+wider grid adds only its new episodes.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Any
+
+from rhtn.lab.executors import EpisodeFn, chunk_size, chunked, run_chunks
+from rhtn.lab.grid import Grid
+from rhtn.lab.progress import progress_bar
+from rhtn.lab.store import ResultsStore
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """What a sweep did: the grid's size, how many episodes were stored before, how many
+    it ran, and the wall-clock seconds it took."""
+
+    path: Path
+    total: int
+    already_stored: int
+    ran: int
+    seconds: float
+
+
+def world_configs(
+    worlds: tuple[str, ...], overrides: Mapping[str, Mapping[str, Any]] | None = None
+) -> dict[str, tuple[str, dict[str, Any]]]:
+    """world -> (config hash, config as a dict) from :func:`rhtn.worlds.make_config`."""
+    from rhtn.worlds import make_config
+
+    overrides = overrides or {}
+    out = {}
+    for world in worlds:
+        config = make_config(world, **overrides.get(world, {}))
+        out[world] = (config.config_hash(), config.to_dict())
+    return out
+
+
+def run_sweep(
+    grid: Grid,
+    out: str | Path,
+    *,
+    backend: str = "process",
+    workers: int | None = None,
+    ray_address: str | None = None,
+    chunk: int | None = None,
+    episode_fn: EpisodeFn | None = None,
+    overrides: Mapping[str, Mapping[str, Any]] | None = None,
+    stream: IO[str] | None = None,
+) -> SweepResult:
+    """Run every episode of ``grid`` not yet in ``out/results.sqlite`` and store it.
+
+    Args:
+        grid: what to run.
+        out: the results directory (created if missing).
+        backend: ``serial``, ``process`` or ``ray``.
+        workers: processes (or local Ray CPUs); default ``os.cpu_count()``.
+        ray_address: a Ray cluster to use instead of a local Ray.
+        chunk: the most episodes per task and per transaction (default: automatic, at
+            most :data:`rhtn.lab.executors.MAX_CHUNK`).
+        episode_fn: the episode function (default :func:`rhtn.run_episode`).
+        overrides: per world, configuration keywords for ``make_config`` and the episode
+            function; they change the configuration hash.
+        stream: where the progress bar goes (default stderr; quiet unless a terminal).
+
+    Raises:
+        ResultsFileError: the results file is corrupt, foreign, or of another
+            configuration or base seed; nothing was written to it.
+        ConfigError: a bad backend or worker count, or Ray missing.
+    """
+    if episode_fn is None:
+        from rhtn import run_episode as episode_fn
+    workers = workers or os.cpu_count() or 1
+    configs = world_configs(grid.worlds, overrides)
+    started = time.perf_counter()
+    with ResultsStore.open(out, create=True) as store:
+        # Check everything before recording anything, so a refusal writes nothing.
+        store.check_base_seed(grid.base_seed)
+        for world, (config_hash, config) in configs.items():
+            store.check_world(world, config_hash, config)
+        store.bind_base_seed(grid.base_seed)
+        for world, (config_hash, config) in configs.items():
+            store.bind_world(world, config_hash, config)
+        stored: set[tuple[str, str, str, int]] = set()
+        for world, (config_hash, _) in configs.items():
+            stored |= store.stored_keys(world, config_hash)
+        missing = [spec for spec in grid.specs() if spec.key not in stored]
+        already = len(grid) - len(missing)
+        size = chunk_size(len(missing), workers, chunk)
+        with progress_bar(len(grid), already, stream=stream, desc="episodes") as bar:
+
+            def on_rows(rows: list[dict[str, Any]]) -> None:
+                store.write(rows)
+                bar.update(len(rows))
+
+            run_chunks(
+                list(chunked(missing, size)),
+                on_rows,
+                episode_fn=episode_fn,
+                config_hashes={world: h for world, (h, _) in configs.items()},
+                overrides=overrides,
+                backend=backend,
+                workers=workers,
+                ray_address=ray_address,
+            )
+        path = store.path
+    return SweepResult(path, len(grid), already, len(missing), time.perf_counter() - started)
