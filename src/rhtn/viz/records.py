@@ -1,0 +1,382 @@
+"""Episode traces as the pictures and the replay page read them (docs/trace-format.md).
+
+:func:`load_trace` reads a JSON Lines trace and :func:`check_records` checks records
+(from a file or from ``run_episode(..., record=True)``) against the documented format,
+so that a malformed trace is refused with the line and the field that is wrong instead
+of drawing a wrong picture. Records of types the format does not describe are kept and
+otherwise ignored: worlds may add their own.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, NoReturn
+
+from rhtn.rebel.trace import TraceError
+
+AGENT_STATUSES = ("active", "reached", "abandoned", "stopped", "dead")
+DECISION_STATUSES = ("acted", "idle", "abandoned", "failed")
+EVENT_KINDS = ("immediate", "projected")
+EVENT_RESPONSES = ("repaired", "abandoned", "overridden", "unchanged")
+EVENT_FIELDS = (
+    "kind",
+    "directive",
+    "witness",
+    "violation",
+    "action",
+    "response",
+    "replacement",
+    "alternatives",
+    "note",
+    "overridden_by",
+)
+
+
+@dataclass(frozen=True)
+class EpisodeTrace:
+    """One episode's records, split by type.
+
+    Attributes:
+        episode: the ``episode`` record (the map: size, start, goals, agents).
+        ticks: the ``tick`` records in order; ``ticks[0]`` is the state before any move.
+        decisions: ``(index, record)`` pairs, ``index`` being the position in ``ticks``
+            of the last tick record before the decision: the state it was taken in.
+        measures: the final ``measures`` record, or None when the trace has none.
+        records: every record, in order, unknown types included.
+    """
+
+    episode: dict[str, Any]
+    ticks: list[dict[str, Any]]
+    decisions: list[tuple[int, dict[str, Any]]] = field(default_factory=list)
+    measures: dict[str, Any] | None = None
+    records: list[dict[str, Any]] = field(default_factory=list)
+
+    def tick_index(self, tick: int) -> int:
+        """The position in :attr:`ticks` of the record whose ``tick`` is ``tick``.
+
+        Raises KeyError when the episode has no such tick.
+        """
+        for index, record in enumerate(self.ticks):
+            if record["tick"] == tick:
+                return index
+        raise KeyError(tick)
+
+    def paths(self, upto: int) -> dict[Any, list[list[int]]]:
+        """Each agent's cells from ``ticks[0]`` to ``ticks[upto]``: the path taken so far."""
+        paths: dict[Any, list[list[int]]] = {}
+        for record in self.ticks[: upto + 1]:
+            for agent in record["agents"]:
+                cells = paths.setdefault(agent["id"], [])
+                if not cells or cells[-1] != list(agent["cell"]):
+                    cells.append(list(agent["cell"]))
+        return paths
+
+
+def load_trace(path: str | Path) -> EpisodeTrace:
+    """Read and check a JSON Lines trace file.
+
+    Raises :class:`~rhtn.rebel.trace.TraceError` naming the file, the line and the field
+    that is wrong.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as err:
+        raise TraceError(f"cannot read trace {path}: {err.strerror}") from None
+    except UnicodeDecodeError as err:
+        raise TraceError(f"{path}: not UTF-8 text ({err.reason} at byte {err.start})") from None
+    records: list[dict[str, Any]] = []
+    lines: list[int] = []
+    for number, line in enumerate(text.splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            record = json.loads(line)
+        except json.JSONDecodeError as err:
+            raise TraceError(
+                f"{path}, line {number}: not valid JSON ({err.msg} at column {err.colno})"
+            ) from None
+        records.append(record)
+        lines.append(number)
+    return check_records(records, source=str(path), lines=lines)
+
+
+def check_records(
+    records: Sequence[Any], *, source: str | None = None, lines: Sequence[int] | None = None
+) -> EpisodeTrace:
+    """Check ``records`` against docs/trace-format.md and split them by type.
+
+    ``lines`` gives each record's line number in ``source`` (for messages); without it a
+    record is named by its position, counting from 1.
+
+    Raises :class:`~rhtn.rebel.trace.TraceError` on the first wrong record, e.g.
+    ``"t.jsonl, line 3: tick record: field 'agents[1].cell' must be [x, y] inside the
+    6 x 6 grid, got [7, 2]"``.
+    """
+
+    def where(i: int) -> str:
+        place = f"line {lines[i]}" if lines is not None else f"record {i + 1}"
+        return f"{source}, {place}" if source else place
+
+    if not records:
+        raise TraceError(f"{source or 'the trace'}: no records (an empty trace)")
+    episode: dict[str, Any] | None = None
+    ticks: list[dict[str, Any]] = []
+    decisions: list[tuple[int, dict[str, Any]]] = []
+    measures: dict[str, Any] | None = None
+    for i, record in enumerate(records):
+        if not isinstance(record, dict) or not isinstance(record.get("type"), str):
+            raise TraceError(f"{where(i)}: a trace record is a JSON object with a string 'type'")
+        kind = record["type"]
+        check = _Check(where(i), kind)
+        if i == 0 and kind != "episode":
+            raise TraceError(
+                f"{where(i)}: the first record must be the episode record, not {kind!r}"
+            )
+        if kind == "episode":
+            if episode is not None:
+                raise TraceError(f"{where(i)}: a second episode record (one trace, one episode)")
+            _check_episode(check, record)
+            episode = record
+        elif kind == "tick":
+            assert episode is not None
+            _check_tick(check, record, episode)
+            if not ticks and record["tick"] != 0:
+                check.fail("tick", f"must be 0 in the first tick record, got {record['tick']!r}")
+            if ticks and record["tick"] <= ticks[-1]["tick"]:
+                check.fail("tick", f"must grow: {record['tick']} after {ticks[-1]['tick']}")
+            ticks.append(record)
+        elif kind == "decision":
+            assert episode is not None
+            _check_decision(check, record, episode)
+            decisions.append((max(len(ticks) - 1, 0), record))
+        elif kind == "measures":
+            if measures is not None:
+                raise TraceError(f"{where(i)}: a second measures record (it comes once, last)")
+            measures = record
+        _check_finite(check, record, "")
+    if not ticks:
+        raise TraceError(f"{source or 'the trace'}: no tick record, so there is nothing to draw")
+    assert episode is not None
+    return EpisodeTrace(episode, ticks, decisions, measures, list(records))
+
+
+class _Check:
+    """Checks fields of one record; every failure names the record and the field."""
+
+    def __init__(self, where: str, kind: str) -> None:
+        self.where = where
+        self.kind = kind
+
+    def fail(self, name: str, message: str) -> NoReturn:
+        raise TraceError(f"{self.where}: {self.kind} record: field '{name}' {message}")
+
+    def get(self, obj: dict[str, Any], key: str, name: str) -> Any:
+        if key not in obj:
+            self.fail(name, "is missing")
+        return obj[key]
+
+    def obj(self, value: Any, name: str) -> dict[str, Any]:
+        if not isinstance(value, dict):
+            self.fail(name, f"must be an object, got {_show(value)}")
+        return value
+
+    def items(self, value: Any, name: str) -> list[Any]:
+        if not isinstance(value, list):
+            self.fail(name, f"must be a list, got {_show(value)}")
+        return value
+
+    def integer(self, value: Any, name: str, low: int | None = None, *, none: bool = False) -> None:
+        if none and value is None:
+            return
+        if not _is_int(value) or (low is not None and value < low):
+            wanted = "an integer" if low is None else f"an integer >= {low}"
+            self.fail(name, f"must be {wanted}{' or null' if none else ''}, got {_show(value)}")
+
+    def number(self, value: Any, name: str) -> None:
+        if not _is_number(value):
+            self.fail(name, f"must be a number, got {_show(value)}")
+
+    def text(self, value: Any, name: str, *, none: bool = False) -> None:
+        if not (isinstance(value, str) or (none and value is None)):
+            self.fail(name, f"must be a string{' or null' if none else ''}, got {_show(value)}")
+
+    def choice(self, value: Any, name: str, choices: tuple[str, ...]) -> None:
+        if value not in choices:
+            self.fail(name, f"must be one of {', '.join(choices)}; got {_show(value)}")
+
+    def ident(self, value: Any, name: str) -> None:
+        if not (_is_int(value) or isinstance(value, str)):
+            self.fail(name, f"must be an integer or a string, got {_show(value)}")
+
+    def cell(self, value: Any, name: str, width: int, height: int) -> None:
+        if not (
+            isinstance(value, list)
+            and len(value) == 2
+            and all(_is_int(v) for v in value)
+            and 0 <= value[0] < width
+            and 0 <= value[1] < height
+        ):
+            self.fail(
+                name, f"must be [x, y] inside the {width} x {height} grid, got {_show(value)}"
+            )
+
+    def task(self, value: Any, name: str, *, none: bool = False) -> None:
+        if none and value is None:
+            return
+        if not (isinstance(value, list) and value and isinstance(value[0], str)):
+            self.fail(
+                name,
+                f"must be a task, a list whose first item is its name "
+                f'(e.g. ["down", 3]){" or null" if none else ""}, got {_show(value)}',
+            )
+
+
+def _check_episode(c: _Check, record: dict[str, Any]) -> None:
+    c.integer(c.get(record, "version", "version"), "version", 1)
+    for key in ("domain", "agent", "hazard_kind"):
+        c.text(c.get(record, key, key), key)
+    c.number(c.get(record, "p", "p"), "p")
+    c.integer(c.get(record, "seed", "seed"), "seed")
+    if "config" in record:
+        c.obj(record["config"], "config")
+    width, height = c.get(record, "width", "width"), c.get(record, "height", "height")
+    c.integer(width, "width", 1)
+    c.integer(height, "height", 1)
+    c.cell(c.get(record, "start", "start"), "start", width, height)
+    goals = c.items(c.get(record, "goals", "goals"), "goals")
+    for g, goal in enumerate(goals):
+        name = f"goals[{g}]"
+        c.obj(goal, name)
+        c.ident(c.get(goal, "id", f"{name}.id"), f"{name}.id")
+        c.cell(c.get(goal, "cell", f"{name}.cell"), f"{name}.cell", width, height)
+        c.text(c.get(goal, "name", f"{name}.name"), f"{name}.name")
+        c.text(c.get(goal, "color", f"{name}.color"), f"{name}.color")
+        if "coins" in goal:
+            c.integer(goal["coins"], f"{name}.coins", 0)
+    agents = c.items(c.get(record, "agents", "agents"), "agents")
+    if not agents:
+        c.fail("agents", "must list at least one agent")
+    seen: set[Any] = set()
+    for a, agent in enumerate(agents):
+        name = f"agents[{a}]"
+        c.obj(agent, name)
+        ident = c.get(agent, "id", f"{name}.id")
+        c.ident(ident, f"{name}.id")
+        if ident in seen:
+            c.fail(f"{name}.id", f"repeats agent id {_show(ident)}")
+        seen.add(ident)
+        c.text(c.get(agent, "name", f"{name}.name"), f"{name}.name")
+        _check_goal_index(c, c.get(agent, "goal", f"{name}.goal"), f"{name}.goal", len(goals))
+
+
+def _check_goal_index(c: _Check, value: Any, name: str, count: int) -> None:
+    c.integer(value, name, 0, none=True)
+    if value is not None and value >= count:
+        c.fail(name, f"must index the episode's {count} goals, got {value}")
+
+
+def _check_tick(c: _Check, record: dict[str, Any], episode: dict[str, Any]) -> None:
+    width, height = episode["width"], episode["height"]
+    c.integer(c.get(record, "tick", "tick"), "tick", 0)
+    hazards = c.items(c.get(record, "hazards", "hazards"), "hazards")
+    for h, hazard in enumerate(hazards):
+        name = f"hazards[{h}]"
+        c.obj(hazard, name)
+        c.ident(c.get(hazard, "id", f"{name}.id"), f"{name}.id")
+        c.cell(c.get(hazard, "cell", f"{name}.cell"), f"{name}.cell", width, height)
+        c.integer(c.get(hazard, "size", f"{name}.size"), f"{name}.size", 1)
+        if "hp" in hazard:
+            c.integer(hazard["hp"], f"{name}.hp", 0)
+    known = {agent["id"] for agent in episode["agents"]}
+    agents = c.items(c.get(record, "agents", "agents"), "agents")
+    for a, agent in enumerate(agents):
+        name = f"agents[{a}]"
+        c.obj(agent, name)
+        ident = c.get(agent, "id", f"{name}.id")
+        if ident not in known:
+            c.fail(f"{name}.id", f"names no agent of the episode record: {_show(ident)}")
+        c.cell(c.get(agent, "cell", f"{name}.cell"), f"{name}.cell", width, height)
+        c.choice(c.get(agent, "status", f"{name}.status"), f"{name}.status", AGENT_STATUSES)
+        _check_goal_index(
+            c, c.get(agent, "goal", f"{name}.goal"), f"{name}.goal", len(episode["goals"])
+        )
+        for key in ("energy", "hp"):
+            if key in agent:
+                c.number(agent[key], f"{name}.{key}")
+    if "gold" in record:
+        gold = c.items(record["gold"], "gold")
+        if len(gold) != len(episode["goals"]):
+            c.fail(
+                "gold", f"must hold one count per goal ({len(episode['goals'])}), got {len(gold)}"
+            )
+        for g, coins in enumerate(gold):
+            c.integer(coins, f"gold[{g}]", 0)
+    c.obj(c.get(record, "measures", "measures"), "measures")
+
+
+def _check_decision(c: _Check, record: dict[str, Any], episode: dict[str, Any]) -> None:
+    c.integer(c.get(record, "tick", "tick"), "tick", 0, none=True)
+    agent = c.get(record, "agent", "agent")
+    names = {a["id"] for a in episode["agents"]} | {a["name"] for a in episode["agents"]}
+    if isinstance(agent, list | dict) or agent not in names:
+        c.fail("agent", f"names no agent of the episode record: {_show(agent)}")
+    c.choice(c.get(record, "status", "status"), "status", DECISION_STATUSES)
+    c.task(c.get(record, "action", "action"), "action", none=True)
+    if "task" in record:
+        c.task(record["task"], "task", none=True)
+    if "chain" in record:
+        for k, link in enumerate(c.items(record["chain"], "chain")):
+            if not (isinstance(link, list) and len(link) == 2):
+                c.fail(f"chain[{k}]", f"must be [task, method], got {_show(link)}")
+            c.task(link[0], f"chain[{k}][0]")
+            c.text(link[1], f"chain[{k}][1]", none=True)
+    events = c.items(c.get(record, "events", "events"), "events")
+    for e, event in enumerate(events):
+        name = f"events[{e}]"
+        c.obj(event, name)
+        for key in EVENT_FIELDS:
+            c.get(event, key, f"{name}.{key}")
+        c.choice(event["kind"], f"{name}.kind", EVENT_KINDS)
+        c.text(event["directive"], f"{name}.directive")
+        c.text(event["violation"], f"{name}.violation")
+        c.task(event["action"], f"{name}.action")
+        c.choice(event["response"], f"{name}.response", EVENT_RESPONSES)
+        c.task(event["replacement"], f"{name}.replacement", none=True)
+        c.items(event["alternatives"], f"{name}.alternatives")
+        c.text(event["note"], f"{name}.note")
+        c.text(event["overridden_by"], f"{name}.overridden_by", none=True)
+    c.text(c.get(record, "sentence", "sentence"), "sentence")
+
+
+def _check_finite(c: _Check, value: Any, name: str) -> None:
+    """Refuse NaN and infinities anywhere: Python reads them, but JSON (and the page) cannot."""
+    if isinstance(value, float) and not math.isfinite(value):
+        c.fail(name or "(record)", f"must be a finite number, got {value}")
+    elif isinstance(value, dict):
+        for key, item in value.items():
+            _check_finite(c, item, f"{name}.{key}" if name else str(key))
+    elif isinstance(value, list):
+        for k, item in enumerate(value):
+            _check_finite(c, item, f"{name}[{k}]")
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(value: Any) -> bool:
+    return (isinstance(value, int | float) and not isinstance(value, bool)) and math.isfinite(value)
+
+
+def _show(value: Any) -> str:
+    """A short JSON rendering of a bad value for an error message (one line, bounded)."""
+    try:
+        text = json.dumps(value, ensure_ascii=True)
+    except (TypeError, ValueError):
+        text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
