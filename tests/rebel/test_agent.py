@@ -241,3 +241,33 @@ def test_an_agent_whose_task_is_already_achieved_is_idle():
     d.add_method("stay_put", lambda s, agent: [])
     agent = rhtn.Agent(d, rhtn.Adaptive(), name=0, tasks=[("stay_put", 0)])
     assert agent.decide(state).status == IDLE and agent.idle
+
+
+CORRIDOR = """
+A..#G
+.....
+"""
+
+
+def test_lookahead_3_refuses_a_move_that_lookahead_1_accepts():
+    state = parse(CORRIDOR)
+    short = rhtn.Agent(make_domain(), rhtn.Nonadaptive(), name=0, tasks=[("reach", 0, (4, 0))])
+    assert short.decide(state).action == ("right", 0)
+    far = rhtn.Agent(make_domain(), rhtn.Nonadaptive(), name=0, tasks=[("reach", 0, (4, 0))],
+                     lookahead=3)
+    decision = far.decide(state)
+    assert decision.status == ABANDONED
+    (event,) = decision.events
+    assert (event.depth, event.trigger, event.action) == (3, ("right", 0), ("right", 0))
+    assert "(projected D-discrepancy, 3 actions ahead at right(0))" in far.explain(decision)
+
+
+def test_lookahead_2_does_not_see_three_actions_ahead():
+    agent = rhtn.Agent(make_domain(), rhtn.Nonadaptive(), name=0, tasks=[("reach", 0, (4, 0))],
+                       lookahead=2)
+    assert agent.decide(parse(CORRIDOR)).action == ("right", 0)
+
+
+def test_lookahead_must_be_a_positive_whole_number():
+    with pytest.raises(rhtn.ConfigError, match="lookahead must be a whole number >= 1"):
+        rhtn.Agent(make_domain(), rhtn.Compliant(), lookahead=0)

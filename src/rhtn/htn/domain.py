@@ -155,6 +155,7 @@ class Domain:
         description: str = "",
         priority: int = 0,
         explain: Callable[[Any, bool], str] | None = None,
+        hard: bool = True,
     ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
         """Register a directive: a predicate ``fn(state, agent)`` true (or a witness) on violation.
 
@@ -162,12 +163,13 @@ class Domain:
         witness (say, the number of the red zone entered) when it is a D-discrepancy.
         Directives are checked in declaration order, higher ``priority`` first; the first
         violated one wins. ``explain(witness, projected)`` phrases a violation for the
-        decision's sentence, e.g. ``"it would enter red zone 7"``.
+        decision's sentence, e.g. ``"it would enter red zone 7"``. A soft directive
+        (``hard=False``) may be broken when every alternative breaks some directive.
         """
         from rhtn.rebel.directives import Directive
 
         def register(fn: Callable[..., Any]) -> Callable[..., Any]:
-            self.add_directive(Directive(name, fn, description, priority, explain))
+            self.add_directive(Directive(name, fn, description, priority, explain, hard))
             return fn
 
         return register

@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from rhtn.errors import DomainError, RepairLoopError
+from rhtn.errors import ConfigError, DomainError, RepairLoopError
 from rhtn.htn.domain import Domain
 from rhtn.htn.planner import FirstAction, from_cells, seek_first_action, to_cells
 from rhtn.htn.tasks import Task, check_task
@@ -46,6 +46,10 @@ class Agent:
         max_repairs: how many times one decision may change the task list before
             :class:`~rhtn.errors.RepairLoopError` is raised (a repair that never settles).
         max_expansions: a per-decision planning budget, or None.
+        lookahead: how many actions ahead to check for projected D-discrepancies: the
+            agent decomposes its task list ``lookahead`` actions ahead without executing
+            them and checks every projected state ``pi_k(s)``, ``k = 1..lookahead``
+            (paper Table 1, row 2). 1 is the paper's agent.
 
     >>> from rhtn.htn import Domain
     >>> d = Domain("line")
@@ -66,13 +70,17 @@ class Agent:
         tasks: Sequence[Task] = (),
         max_repairs: int = 100,
         max_expansions: int | None = None,
+        lookahead: int = 1,
     ) -> None:
+        if not isinstance(lookahead, int) or lookahead < 1:
+            raise ConfigError(f"lookahead must be a whole number >= 1, not {lookahead!r}")
         self.domain = domain
         self.policy = policy if policy is not None else Adaptive()
         self.policy.check(domain)
         self.name = name
         self.max_repairs = max_repairs
         self.max_expansions = max_expansions
+        self.lookahead = lookahead
         self._cells: Any = None
         self._serial = 0
         self._overrides: dict[str, list[tuple[Task | None, str]]] = {}
@@ -155,7 +163,8 @@ class Agent:
                             note=getattr(response, "note", ""), tasks=tuple(new_tasks)))
                         self._cells = to_cells(new_tasks)
                         continue
-                    events.append(_event(discrepancy, UNCHANGED))
+                    events.append(_event(discrepancy, UNCHANGED,
+                                         note=getattr(response, "note", "")))
             self._cells = found.rest
             return Decision(self.name, ACTED, action, _chain(found.node), tuple(events), tick,
                             task)
@@ -184,6 +193,33 @@ class Agent:
                 if by is None:
                     return discrepancy
                 events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
+        if self.lookahead > 1:
+            return self._look_ahead(found, events)
+        return None
+
+    def _look_ahead(self, found: FirstAction, events: list[DirectiveEvent]) -> Discrepancy | None:
+        """Check pi_k(s) for k = 2..lookahead by decomposing ahead, executing nothing."""
+        state, cells = found.projected, found.rest
+        chain = _chain(found.node)
+        for depth in range(2, self.lookahead + 1):
+            if cells is None:
+                return None
+            # A negative serial keeps these projected nodes apart from the decision's own.
+            ahead = seek_first_action(self.domain, state, cells, serial=-self._serial,
+                                      max_expansions=self.max_expansions)
+            if ahead is None or ahead.action is None:
+                return None
+            for directive in self.domain.directives:
+                witness = directive.predicate(ahead.projected, self.name)
+                if not witness:
+                    continue
+                discrepancy = Discrepancy(PROJECTED, directive, witness, self.name,
+                                          found.action, depth, ahead.action)
+                by = self._overridden_by(directive.name, chain)
+                if by is None:
+                    return discrepancy
+                events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
+            state, cells = ahead.projected, ahead.rest
         return None
 
     def _overridden_by(self, directive: str, chain: tuple[tuple[Task, Any], ...]) -> str | None:
@@ -218,5 +254,7 @@ def _event(discrepancy: Discrepancy, response: str, **details: Any) -> Directive
         violation=discrepancy.violation(),
         action=discrepancy.action,
         response=response,
+        depth=discrepancy.depth,
+        trigger=discrepancy.trigger,
         **details,
     )

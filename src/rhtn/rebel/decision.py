@@ -42,6 +42,8 @@ class DirectiveEvent:
         note: the repair's or abandonment's reason, e.g. ``"9 steps from pink instead of 11"``.
         overridden_by: who overrode the directive, for ``"overridden"``.
         tasks: the task list the repair produced.
+        depth: how many actions ahead the violation lies (1 unless the agent looks ahead).
+        trigger: with lookahead, the later action whose result breaks the directive.
     """
 
     kind: str
@@ -55,11 +57,15 @@ class DirectiveEvent:
     note: str = ""
     overridden_by: str | None = None
     tasks: tuple[Task, ...] = ()
+    depth: int = 1
+    trigger: Task | None = None
 
     def sentence(self, agent: Any, fmt: TaskFormatter = format_task) -> str:
         """This event as one plain sentence."""
         act = fmt(self.action)
         label = f"{self.kind} D-discrepancy"
+        if self.depth > 1 and self.trigger is not None:
+            label += f", {self.depth} actions ahead at {fmt(self.trigger)}"
         who = _agent_label(agent)
         if self.response == OVERRIDDEN:
             return (
@@ -78,7 +84,8 @@ class DirectiveEvent:
             return f"{head}; {tail}" + (f", {self.note}" if self.note else "")
         if self.response == ABANDON:
             return f"{head}; abandoned its task" + (f": {self.note}" if self.note else "")
-        return f"{head}; its repair kept the plan, so it went ahead"
+        tail = "; its repair kept the plan, so it went ahead"
+        return head + tail + (f": {self.note}" if self.note else "")
 
     def to_dict(self, fmt: TaskFormatter = format_task) -> dict[str, Any]:
         """A JSON-ready dict of this event."""
@@ -93,6 +100,8 @@ class DirectiveEvent:
             "alternatives": [list(a) if isinstance(a, tuple) else a for a in self.alternatives],
             "note": self.note,
             "overridden_by": self.overridden_by,
+            "depth": self.depth,
+            "trigger": None if self.trigger is None else list(self.trigger),
         }
 
 

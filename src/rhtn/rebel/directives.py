@@ -24,6 +24,11 @@ class Directive:
     is a D-discrepancy. ``explain(witness, projected)`` turns a violation into the phrase
     a decision's sentence uses ("it would enter red zone 7"); without it the directive's
     name and description are used.
+
+    ``hard`` directives may never be broken; a *soft* one (``hard=False``) may be, when
+    every alternative breaks some directive (see :mod:`rhtn.rebel.conflicts`).
+    ``priority`` orders checks (higher first) and weighs conflicts: breaking a soft
+    directive of lower priority is preferred.
     """
 
     name: str
@@ -31,6 +36,12 @@ class Directive:
     description: str = ""
     priority: int = 0
     explain: Callable[[Any, bool], str] | None = None
+    hard: bool = True
+
+    @property
+    def label(self) -> str:
+        """``"hard avoid-red (priority 2)"``: how conflict explanations name it."""
+        return f"{'hard' if self.hard else 'soft'} {self.name} (priority {self.priority})"
 
     def violation(self, witness: Any, projected: bool) -> str:
         """The phrase that says how this directive is violated, for explanations."""
@@ -47,6 +58,9 @@ class Discrepancy:
 
     ``kind`` is :data:`IMMEDIATE` (in the current state) or :data:`PROJECTED` (in the
     state ``action`` would lead to); ``witness`` is what the directive's predicate returned.
+    With lookahead (``Agent(lookahead=n)``), ``depth`` is how many actions ahead the
+    violation lies (1: right after ``action``) and ``trigger`` the action whose result
+    violates it (``action`` itself at depth 1).
     """
 
     kind: str
@@ -54,6 +68,8 @@ class Discrepancy:
     witness: Any
     agent: Any
     action: Task
+    depth: int = 1
+    trigger: Task | None = None
 
     @property
     def projected(self) -> bool:
