@@ -27,6 +27,7 @@ from rhtn.rebel import (
     read_trace,
     run_online,
 )
+from rhtn.worlds.episode import run_episode
 
 __version__ = "0.1.0"
 
@@ -57,5 +58,6 @@ __all__ = [
     "find_plan",
     "format_task",
     "read_trace",
+    "run_episode",
     "run_online",
 ]

@@ -1,0 +1,37 @@
+"""The paper's two task domains on the R-HTN engine: O-RESCHU and MONSTER.
+
+Each world is a simulator (reset with a seed, step one tick, report measures), an HTN
+domain (``reach`` with ``navigate_distant`` and ``navigate_close``) and its directive and
+repairs. :func:`run_episode` plays one episode with R-HTN agents.
+"""
+
+from rhtn.worlds.config import MonsterConfig, OreschuConfig, make_config
+from rhtn.worlds.episode import Episode, run_episode
+from rhtn.worlds.grid import MOVES, STEPS, Board, GridState, HazardId
+from rhtn.worlds.oreschu import Oreschu, oreschu_domain
+from rhtn.worlds.registry import WORLDS, WorldInfo, world_named
+from rhtn.worlds.simulator import ABANDONED, ACTIVE, DEAD, REACHED, STOPPED, GridWorld
+
+__all__ = [
+    "ABANDONED",
+    "ACTIVE",
+    "DEAD",
+    "MOVES",
+    "REACHED",
+    "STEPS",
+    "STOPPED",
+    "WORLDS",
+    "Board",
+    "Episode",
+    "GridState",
+    "GridWorld",
+    "HazardId",
+    "MonsterConfig",
+    "Oreschu",
+    "OreschuConfig",
+    "WorldInfo",
+    "make_config",
+    "oreschu_domain",
+    "run_episode",
+    "world_named",
+]

@@ -1,0 +1,270 @@
+"""The worlds' settings: every number of SPEC sections 2 and 3, as validated frozen values.
+
+>>> OreschuConfig().energy, MonsterConfig().max_ticks
+(38, 100)
+>>> OreschuConfig(zones=10, width=5, height=5)  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+rhtn.errors.ConfigError: oreschu: 10 red zones of 2 x 2 with a gap of 1 cannot fit on a 5 x 5 ...
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from types import MappingProxyType
+from typing import Any, ClassVar
+
+from rhtn.errors import ConfigError
+from rhtn.worlds.grid import square_capacity
+
+
+def _hash(world: str, settings: dict[str, Any]) -> str:
+    import hashlib
+
+    canonical = json.dumps({"world": world, **settings}, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(canonical.encode()).hexdigest()
+
+
+class _Config:
+    """What both worlds' configurations share: validation, ``to_dict`` and the hash."""
+
+    world: ClassVar[str]
+    # Integer settings as (name, least value, greatest value or None).
+    _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]]
+    _probabilities: ClassVar[tuple[str, ...]]
+    # The names of the hazard count, size and gap settings, for error messages.
+    _layout_names: ClassVar[tuple[str, str, str]]
+    # Declared here for the shared checks; the dataclasses below define them as fields.
+    width: int
+    height: int
+
+    def __post_init__(self) -> None:
+        for name, low, high in self._int_bounds:
+            value = getattr(self, name)
+            if type(value) is not int or value < low or (high is not None and value > high):
+                bound = f">= {low}" if high is None else f"from {low} to {high}"
+                raise ConfigError(
+                    f"{self.world}: {name} must be an integer {bound}, not {value!r}"
+                )
+        for name in self._probabilities:
+            value = getattr(self, name)
+            if type(value) not in (int, float) or not 0.0 <= value <= 1.0:
+                raise ConfigError(
+                    f"{self.world}: {name} must be a probability from 0 to 1, not {value!r}"
+                )
+            object.__setattr__(self, name, float(value))
+        self._check()
+
+    def _check(self) -> None:
+        """Checks across fields; subclasses override."""
+
+    def _check_layout(
+        self, goals: int, goals_name: str, hazards: int, size: int, gap: int, what: str
+    ) -> None:
+        """Fail at once when the map cannot be drawn: too many goals, or hazards that cannot fit."""
+        width, height, world = self.width, self.height, self.world
+        if size > min(width, height):
+            raise ConfigError(
+                f"{world}: {self._layout_names[1]}={size} does not fit on a "
+                f"{width} x {height} grid"
+            )
+        if goals + 1 > width * height:
+            raise ConfigError(
+                f"{world}: {goals} {goals_name} and a start cell need {goals + 1} distinct "
+                f"cells; the {width} x {height} grid has {width * height}"
+            )
+        capacity = square_capacity(width, height, size, gap)
+        if hazards > capacity:
+            raise ConfigError(
+                f"{world}: {hazards} {what} of {size} x {size} with a gap of {gap} cannot "
+                f"fit on a {width} x {height} grid (at most {capacity} can); "
+                f"change {', '.join(self._layout_names)}, width or height"
+            )
+
+    @classmethod
+    def field_names(cls) -> tuple[str, ...]:
+        """The names of every setting, in declaration order."""
+        return tuple(f.name for f in fields(cls))  # type: ignore[arg-type]
+
+    @classmethod
+    def field_type(cls, name: str) -> type:
+        """``int`` or ``float``: how to read setting ``name`` from text."""
+        return float if name in cls._probabilities else int
+
+    def to_dict(self) -> dict[str, Any]:
+        """Every setting by name, JSON-ready."""
+        return dataclasses.asdict(self)  # type: ignore[call-overload]
+
+    def config_hash(self) -> str:
+        """A stable sha256 of the world configuration: the world's name and every setting but ``p``.
+
+        ``p`` is left out on purpose: it is the variable an experiment sweeps and is
+        recorded beside the hash, so all episodes of one sweep share one hash.
+        """
+        settings = self.to_dict()
+        del settings["p"]
+        return _hash(self.world, settings)
+
+    def replace(self, **changes: Any) -> Any:
+        """A copy with some settings changed (validated; unknown names raise ConfigError)."""
+        check_names(self.world, type(self), changes)
+        return dataclasses.replace(self, **changes)  # type: ignore[type-var]
+
+
+@dataclass(frozen=True)
+class OreschuConfig(_Config):
+    """O-RESCHU's settings (SPEC section 2); the defaults are the paper's.
+
+    Attributes:
+        width, height: grid size in cells.
+        agents: UAVs, all starting on one random start cell.
+        destinations: random distinct cells, none the start; each agent is assigned a
+            different one, so there must be at least as many as agents.
+        zones, zone_size, zone_gap: red zones, squares of ``zone_size`` cells a side, at
+            least ``zone_gap`` free cells apart (diagonally too).
+        energy: each agent's points at the start.
+        step_cost: points for a step between two non-red cells.
+        red_cost: points for a step into, out of or within red cells.
+        max_ticks: the tick cap.
+        p: the probability that a red zone respawns at each tick.
+    """
+
+    world: ClassVar[str] = "oreschu"
+    width: int = 20
+    height: int = 20
+    agents: int = 5
+    destinations: int = 7
+    zones: int = 10
+    zone_size: int = 2
+    zone_gap: int = 1
+    energy: int = 38
+    step_cost: int = 1
+    red_cost: int = 20
+    max_ticks: int = 200
+    p: float = 0.0
+
+    _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]] = (
+        ("width", 1, None),
+        ("height", 1, None),
+        ("agents", 1, None),
+        ("destinations", 1, None),
+        ("zones", 0, None),
+        ("zone_size", 1, None),
+        ("zone_gap", 0, None),
+        ("energy", 0, None),
+        ("step_cost", 0, None),
+        ("red_cost", 0, None),
+        ("max_ticks", 0, None),
+    )
+    _probabilities: ClassVar[tuple[str, ...]] = ("p",)
+    _layout_names: ClassVar[tuple[str, str, str]] = ("zones", "zone_size", "zone_gap")
+
+    def _check(self) -> None:
+        if self.destinations < self.agents:
+            raise ConfigError(
+                f"oreschu: the user assigns each of the {self.agents} agents a different "
+                f"destination, so destinations must be at least {self.agents}, not "
+                f"{self.destinations}"
+            )
+        self._check_layout(
+            self.destinations, "destinations", self.zones, self.zone_size, self.zone_gap,
+            "red zones",
+        )
+
+
+@dataclass(frozen=True)
+class MonsterConfig(_Config):
+    """MONSTER's settings (SPEC section 3); the defaults are the paper's.
+
+    Attributes:
+        width, height: grid size in cells.
+        gold_cells: random distinct cells, none the start, each holding ``coins`` coins.
+        coins: coins on each gold cell at the start.
+        monsters, monster_size, monster_gap: monsters, with the red zones' square
+            footprint and placement rules.
+        npc_hp, monster_hp: health points at the start.
+        monster_hit_chance: the probability that a fight round costs the monster (rather
+            than the NPC) one hp.
+        goals: how many gold cells the user assigns in an episode, one after the other.
+        max_ticks: the tick cap.
+        p: the probability that a monster respawns at each tick.
+    """
+
+    world: ClassVar[str] = "monster"
+    width: int = 20
+    height: int = 20
+    gold_cells: int = 7
+    coins: int = 5
+    monsters: int = 10
+    monster_size: int = 2
+    monster_gap: int = 1
+    npc_hp: int = 10
+    monster_hp: int = 10
+    monster_hit_chance: float = 0.5
+    goals: int = 2
+    max_ticks: int = 100
+    p: float = 0.0
+
+    _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]] = (
+        ("width", 1, None),
+        ("height", 1, None),
+        ("gold_cells", 1, None),
+        ("coins", 0, None),
+        ("monsters", 0, None),
+        ("monster_size", 1, None),
+        ("monster_gap", 0, None),
+        ("npc_hp", 1, None),
+        ("monster_hp", 1, None),
+        ("goals", 1, None),
+        ("max_ticks", 0, None),
+    )
+    _probabilities: ClassVar[tuple[str, ...]] = ("monster_hit_chance", "p")
+    _layout_names: ClassVar[tuple[str, str, str]] = ("monsters", "monster_size", "monster_gap")
+
+    def _check(self) -> None:
+        if self.goals > self.gold_cells:
+            raise ConfigError(
+                f"monster: the user assigns {self.goals} different gold cells, but there are "
+                f"only gold_cells={self.gold_cells}"
+            )
+        self._check_layout(
+            self.gold_cells, "gold cells", self.monsters, self.monster_size, self.monster_gap,
+            "monsters",
+        )
+
+
+CONFIGS: Mapping[str, type[_Config]] = MappingProxyType(
+    {"oreschu": OreschuConfig, "monster": MonsterConfig}
+)
+
+
+def check_names(world: str, config_type: type[_Config], settings: dict[str, Any]) -> None:
+    """Raise :class:`ConfigError` naming the first setting ``config_type`` does not have."""
+    valid = config_type.field_names()
+    for name in settings:
+        if name not in valid:
+            raise ConfigError(
+                f"unknown {world} setting {name!r}; valid settings: {', '.join(valid)}"
+            )
+
+
+def make_config(world: str, **overrides: Any) -> OreschuConfig | MonsterConfig:
+    """The configuration of ``world`` (``"oreschu"`` or ``"monster"``) with some settings changed.
+
+    Raises :class:`ConfigError` for an unknown world, an unknown setting (naming the
+    valid ones), or a value out of range.
+
+    >>> make_config("monster", p=0.25).p
+    0.25
+    """
+    try:
+        config_type = CONFIGS[world]
+    except (KeyError, TypeError):
+        raise ConfigError(
+            f"unknown world {world!r}; choose one of {', '.join(CONFIGS)}"
+        ) from None
+    check_names(world, config_type, overrides)
+    return config_type(**overrides)  # type: ignore[return-value]

@@ -1,0 +1,209 @@
+"""One episode of a world, played by R-HTN agents: :func:`run_episode` and :class:`Episode`.
+
+Each tick, every active agent takes one R-HTN decision (:meth:`rhtn.rebel.Agent.decide`)
+on the state the agents before it left, in id order, and the simulator executes it: the
+chosen move, or the abandonment. Then the hazards respawn. Whenever the simulated user
+gives an agent a new goal (MONSTER's second gold cell), the agent is assigned
+``reach(agent, goal)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from rhtn.errors import ConfigError
+from rhtn.htn.tasks import Task
+from rhtn.rebel.agent import Agent
+from rhtn.rebel.decision import ABANDONED, ACTED, Decision
+from rhtn.rebel.policies import Policy, policy_named
+from rhtn.rebel.trace import TraceWriter
+from rhtn.worlds.config import make_config
+from rhtn.worlds.navigation import BOXED_IN
+from rhtn.worlds.registry import world_named
+from rhtn.worlds.simulator import ACTIVE, GridWorld
+from rhtn.worlds.streams import check_seed
+
+
+def reach_tasks(agent: int, goal: int | None) -> list[Task]:
+    """The task list the user gives ``agent`` for ``goal``: ``[("reach", agent, goal)]``."""
+    return [] if goal is None else [("reach", agent, goal)]
+
+
+def as_policy(agent: str | Policy) -> Policy:
+    """The policy an ``agent`` argument names: a built-in name or a Policy object."""
+    if isinstance(agent, Policy):
+        return agent
+    if isinstance(agent, str):
+        return policy_named(agent)
+    raise ConfigError(
+        f"agent must be compliant, nonadaptive, adaptive or a Policy object, not {agent!r}"
+    )
+
+
+class Episode:
+    """One episode: a world, an agent variant, p and a seed; :meth:`run` plays it.
+
+    Args mirror :func:`run_episode`. The world is built (and the configuration checked)
+    at once; :meth:`run` resets it with the seed and plays to the end. ``episode.world``
+    is the simulator, for pictures of the state after every tick (``on_tick``).
+    """
+
+    def __init__(
+        self,
+        world: str,
+        agent: str | Policy = "adaptive",
+        p: float = 0.0,
+        seed: int = 0,
+        *,
+        trace: str | Path | TraceWriter | None = None,
+        record: bool = False,
+        decisions: bool = False,
+        **config: Any,
+    ) -> None:
+        info = world_named(world)
+        self.policy = as_policy(agent)
+        self.seed = check_seed(seed)
+        self.world: GridWorld = info.simulator(make_config(info.name, p=p, **config))
+        if trace is not None and not isinstance(trace, str | Path | TraceWriter):
+            raise ConfigError(f"trace must be a path or a TraceWriter, not {trace!r}")
+        self.trace = trace
+        self.record = record
+        self.keep_decisions = decisions
+
+    def run(self, on_tick: Callable[[GridWorld], None] | None = None) -> dict[str, Any]:
+        """Play the episode; return its measures (and records, decisions when asked for).
+
+        ``on_tick(world)`` is called after the start and after every tick.
+        """
+        writer: TraceWriter | None = None
+        if isinstance(self.trace, TraceWriter):
+            writer = self.trace
+        elif self.trace is not None:
+            writer = TraceWriter(self.trace)
+        try:
+            return self._play(writer, on_tick)
+        finally:
+            if writer is not None and writer is not self.trace:
+                writer.close()
+
+    def _play(
+        self, writer: TraceWriter | None, on_tick: Callable[[GridWorld], None] | None
+    ) -> dict[str, Any]:
+        world = self.world
+        world.reset(self.seed)
+        domain = world.domain
+        fmt = domain.format_task
+        policy = self.policy
+        agents = [
+            Agent(domain, policy, name=i, tasks=reach_tasks(i, goal))
+            for i, goal in enumerate(world.state.goals)
+        ]
+        assigned = list(world.state.goals)
+        records: list[dict[str, Any]] | None = [] if self.record else None
+        kept: list[Decision] | None = [] if self.keep_decisions else None
+        outputs = writer is not None or records is not None
+
+        def emit(record: dict[str, Any]) -> None:
+            if writer is not None:
+                writer.write_record(record)
+            if records is not None:
+                records.append(record)
+
+        if outputs:
+            emit(world.episode_record(policy.name))
+            emit(world.tick_record())
+        if on_tick is not None:
+            on_tick(world)
+        status = world.status
+        while not world.done:
+            tick = world.tick + 1
+            for i, agent in enumerate(agents):
+                if status[i] != ACTIVE:
+                    continue
+                decision = agent.decide(world.state, tick)
+                if kept is not None:
+                    kept.append(decision)
+                if outputs:
+                    emit(decision.to_dict(fmt))
+                if decision.status == ACTED:
+                    world.act(i, decision.action[0])  # type: ignore[index]
+                elif decision.status == ABANDONED:
+                    world.abandon(i, stopped=_boxed_in(decision))
+                else:  # idle or failed: nothing left to pursue
+                    world.abandon(i)
+                goal = world.state.goals[i]
+                if goal != assigned[i]:
+                    assigned[i] = goal
+                    agent.assign(reach_tasks(i, goal))
+                if world.done:
+                    break
+            world.end_tick()
+            if outputs:
+                emit(world.tick_record())
+            if on_tick is not None:
+                on_tick(world)
+        result: dict[str, Any] = {
+            "domain": world.name,
+            "agent": policy.name,
+            "p": world.config.p,
+            "seed": self.seed,
+            "ticks": world.tick,
+            **world.measures(),
+        }
+        if outputs:
+            emit({"type": "measures", **result})
+        if records is not None:
+            result["records"] = records
+        if kept is not None:
+            result["decisions"] = kept
+        return result
+
+
+def _boxed_in(decision: Decision) -> bool:
+    return bool(decision.events) and decision.events[-1].note == BOXED_IN
+
+
+def run_episode(
+    world: str,
+    agent: str | Policy = "adaptive",
+    p: float = 0.0,
+    seed: int = 0,
+    *,
+    trace: str | Path | TraceWriter | None = None,
+    record: bool = False,
+    decisions: bool = False,
+    **config: Any,
+) -> dict[str, Any]:
+    """Play one episode of ``world`` and return its measures.
+
+    Args:
+        world: ``"oreschu"`` or ``"monster"``.
+        agent: ``"compliant"``, ``"nonadaptive"``, ``"adaptive"`` or a Policy object.
+        p: the probability that each hazard respawns at each tick.
+        seed: the episode's seed (a non-negative integer); the same world, settings and
+            seed give the same map for every agent.
+        trace: a path or a :class:`~rhtn.rebel.trace.TraceWriter` to write the JSON Lines
+            trace to (``docs/trace-format.md``).
+        record: also return the trace records as a list under ``"records"``.
+        decisions: also return every :class:`~rhtn.rebel.decision.Decision` under
+            ``"decisions"``.
+        **config: settings of the world's configuration (``energy=50``, ``zones=5``);
+            an unknown one raises :class:`~rhtn.errors.ConfigError` naming the valid ones.
+
+    Returns:
+        ``{"domain", "agent", "p", "seed", "ticks", "goals", "discrepancies"}`` plus
+        ``"penalty"`` (O-RESCHU) or ``"gold"`` and ``"deaths"`` (MONSTER): the object
+        ``rhtn run --json`` prints and the trace's last line holds.
+
+    >>> result = run_episode("oreschu", agent="adaptive", p=0.2, seed=7)
+    >>> sorted(result)
+    ['agent', 'discrepancies', 'domain', 'goals', 'p', 'penalty', 'seed', 'ticks']
+    >>> result["discrepancies"]
+    0
+    """
+    episode = Episode(
+        world, agent, p, seed, trace=trace, record=record, decisions=decisions, **config
+    )
+    return episode.run()

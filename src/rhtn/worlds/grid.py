@@ -1,0 +1,341 @@
+"""The grid O-RESCHU and MONSTER share: cells, moves, square hazards and their placement.
+
+Cells are ``(x, y)`` tuples, ``x`` the column (0 = left) and ``y`` the row (0 = top);
+``up`` is ``y - 1``. A *hazard* is a ``size`` x ``size`` square (a red zone, a monster)
+known by the cell at its top-left corner. Hazards never overlap and never come closer
+than ``gap`` cells to each other, not even diagonally (the *gap rule*).
+
+:class:`Board` is one episode's map: its size, the start cell, the goal cells, and an
+occupancy grid that says in O(1) which hazard, if any, covers a cell. Only the simulator
+changes the occupancy grid (when hazards respawn or die), between decisions.
+:class:`GridState` is the small per-step planning state: the agents' cells and goals,
+plus a reference to the board, so projecting an action copies one short tuple.
+
+Randomness: every function that draws takes a ``random.Random`` explicitly. Integers are
+drawn as ``int(rng.random() * n)``, which costs a third of ``rng.randrange(n)`` and is
+uniform for any grid a screen can show.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Iterable, Mapping, Sequence
+from types import MappingProxyType
+
+from rhtn.errors import ConfigError
+
+Cell = tuple[int, int]
+
+MOVES: tuple[str, ...] = ("stay", "up", "down", "left", "right")
+"""Every move an agent can make in one tick; the index is the Gymnasium action number."""
+
+STEPS: tuple[str, ...] = ("up", "down", "left", "right")
+"""The moves that change cell, in the order the Adaptive repair breaks ties (SPEC 2)."""
+
+DELTAS: Mapping[str, Cell] = MappingProxyType(
+    {"stay": (0, 0), "up": (0, -1), "down": (0, 1), "left": (-1, 0), "right": (1, 0)}
+)
+"""The change of ``(x, y)`` each move makes."""
+
+PLACE_TRIES = 64
+"""Random draws for one hazard's place before every valid place is enumerated instead."""
+
+LAYOUT_TRIES = 10
+"""Whole maps drawn before a configuration is declared impossible to lay out."""
+
+
+def neighbour(cell: Cell, move: str, width: int, height: int) -> Cell | None:
+    """The cell ``move`` leads to from ``cell``, or None when it leaves the grid.
+
+    >>> neighbour((0, 3), "up", 5, 5), neighbour((0, 3), "left", 5, 5)
+    ((0, 2), None)
+    """
+    delta = DELTAS.get(move)
+    if delta is None:
+        raise unknown_move(move)
+    x = cell[0] + delta[0]
+    y = cell[1] + delta[1]
+    if 0 <= x < width and 0 <= y < height:
+        return (x, y)
+    return None
+
+
+def unknown_move(move: object) -> ConfigError:
+    """The error for a move that is not one of :data:`MOVES`."""
+    return ConfigError(f"unknown move {move!r}; choose one of {', '.join(MOVES)}")
+
+
+def manhattan(a: Cell, b: Cell) -> int:
+    """The Manhattan distance between two cells: the length of a shortest path."""
+    return abs(a[0] - b[0]) + abs(a[1] - b[1])
+
+
+def step_towards(cell: Cell, goal: Cell) -> str | None:
+    """The move of a shortest path from ``cell`` to ``goal``: vertical distance first (SPEC 2).
+
+    >>> step_towards((3, 3), (1, 5)), step_towards((3, 3), (1, 3)), step_towards((1, 1), (1, 1))
+    ('down', 'left', None)
+    """
+    dy = goal[1] - cell[1]
+    if dy:
+        return "down" if dy > 0 else "up"
+    dx = goal[0] - cell[0]
+    if dx:
+        return "right" if dx > 0 else "left"
+    return None
+
+
+class HazardId(int):
+    """A hazard's number, truthy even for hazard 0.
+
+    A directive's predicate returns a truthy witness on violation; the witness here is the
+    number of the red zone entered or the monster met, and zone 0 must count as a
+    violation too. It prints, compares and serialises to JSON as the plain number.
+    """
+
+    __slots__ = ()
+
+    def __bool__(self) -> bool:
+        return True
+
+
+class Board:
+    """One episode's map: grid size, start cell, goal cells, and hazards with an occupancy grid.
+
+    Attributes:
+        width, height: the grid's size in cells.
+        start: the cell every agent starts on.
+        goal_cells: the destinations (O-RESCHU) or gold cells (MONSTER), by goal index.
+        goal_at: goal index by cell, for O(1) lookups.
+        size, gap: every hazard's side and the least number of free cells between two.
+        hazards: each hazard's top-left cell, or None when it is off the map (a dead monster).
+        hazard_at: ``hazard_at[y][x]`` is the :class:`HazardId` covering ``(x, y)``, or None.
+
+    Hazards are placed with :meth:`put` and removed with :meth:`lift`; nothing else writes
+    ``hazard_at``, so it always agrees with ``hazards``.
+    """
+
+    __slots__ = (
+        "gap",
+        "goal_at",
+        "goal_cells",
+        "hazard_at",
+        "hazards",
+        "height",
+        "ids",
+        "size",
+        "start",
+        "width",
+    )
+
+    def __init__(
+        self,
+        width: int,
+        height: int,
+        start: Cell,
+        goal_cells: Sequence[Cell],
+        *,
+        hazards: int,
+        size: int,
+        gap: int,
+    ) -> None:
+        self.width = width
+        self.height = height
+        self.start = start
+        self.goal_cells: tuple[Cell, ...] = tuple(goal_cells)
+        self.goal_at: dict[Cell, int] = {cell: i for i, cell in enumerate(self.goal_cells)}
+        self.size = size
+        self.gap = gap
+        self.ids = tuple(HazardId(k) for k in range(hazards))
+        self.hazards: list[Cell | None] = [None] * hazards
+        self.hazard_at: list[list[HazardId | None]] = [[None] * width for _ in range(height)]
+
+    def __repr__(self) -> str:
+        placed = sum(h is not None for h in self.hazards)
+        return (
+            f"Board({self.width}x{self.height}, start={self.start}, "
+            f"{len(self.goal_cells)} goals, {placed} hazards of {self.size}x{self.size})"
+        )
+
+    def hazard_of(self, cell: Cell) -> HazardId | None:
+        """The hazard covering ``cell``, or None (O(1))."""
+        return self.hazard_at[cell[1]][cell[0]]
+
+    def cells_of(self, k: int) -> list[Cell]:
+        """The cells hazard ``k`` covers (empty when it is off the map)."""
+        corner = self.hazards[k]
+        if corner is None:
+            return []
+        x0, y0 = corner
+        s = self.size
+        return [(x, y) for y in range(y0, y0 + s) for x in range(x0, x0 + s)]
+
+    def fits(self, k: int, x: int, y: int, protected: Iterable[Cell] = ()) -> bool:
+        """True when hazard ``k`` may have its top-left corner at ``(x, y)``.
+
+        The square must lie on the grid, keep the gap rule with every other hazard, and
+        cover none of the ``protected`` cells (the agents, or the start at episode start).
+        """
+        s = self.size
+        if x < 0 or y < 0 or x + s > self.width or y + s > self.height:
+            return False
+        for ax, ay in protected:
+            if x <= ax < x + s and y <= ay < y + s:
+                return False
+        g = self.gap
+        x_lo = max(0, x - g)
+        x_hi = x + s + g
+        for row in self.hazard_at[max(0, y - g):y + s + g]:
+            for other in row[x_lo:x_hi]:
+                if other is not None and other != k:
+                    return False
+        return True
+
+    def put(self, k: int, x: int, y: int) -> None:
+        """Put hazard ``k``'s top-left corner at ``(x, y)`` (the caller checked that it fits)."""
+        self.lift(k)
+        hid = self.ids[k]
+        s = self.size
+        for row in self.hazard_at[y:y + s]:
+            row[x:x + s] = [hid] * s
+        self.hazards[k] = (x, y)
+
+    def lift(self, k: int) -> None:
+        """Take hazard ``k`` off the map (a no-op when it is not on it)."""
+        corner = self.hazards[k]
+        if corner is None:
+            return
+        x, y = corner
+        s = self.size
+        for row in self.hazard_at[y:y + s]:
+            row[x:x + s] = [None] * s
+        self.hazards[k] = None
+
+    def random_place(
+        self, k: int, rng: random.Random, protected: Sequence[Cell] = ()
+    ) -> Cell | None:
+        """A uniformly random place for hazard ``k`` other than its current one, or None.
+
+        Draws up to :data:`PLACE_TRIES` random corners; if none fits, enumerates every
+        valid corner and picks one, so a crowded map is still sampled uniformly and a
+        full one answers None instead of looping.
+        """
+        span_x = self.width - self.size + 1
+        span_y = self.height - self.size + 1
+        if span_x <= 0 or span_y <= 0:
+            return None
+        current = self.hazards[k]
+        draw = rng.random
+        for _ in range(PLACE_TRIES):
+            x = int(draw() * span_x)
+            y = int(draw() * span_y)
+            if (x, y) != current and self.fits(k, x, y, protected):
+                return (x, y)
+        valid = [
+            (x, y)
+            for y in range(span_y)
+            for x in range(span_x)
+            if (x, y) != current and self.fits(k, x, y, protected)
+        ]
+        if not valid:
+            return None
+        return valid[int(draw() * len(valid))]
+
+
+class GridState:
+    """The planning state of one decision: agents' cells and goals, and the board by reference.
+
+    Attributes:
+        board: the :class:`Board` (shared, never copied).
+        cells: each agent's cell, by agent id.
+        goals: each agent's goal index (into ``board.goal_cells``), or None.
+
+    Actions return a new state through :meth:`moved`, which copies only ``cells``. A state
+    reads the board's current hazards: it is meant for the decision it was made for.
+    """
+
+    __slots__ = ("board", "cells", "goals")
+
+    def __init__(
+        self, board: Board, cells: tuple[Cell, ...], goals: tuple[int | None, ...]
+    ) -> None:
+        self.board = board
+        self.cells = cells
+        self.goals = goals
+
+    def moved(self, agent: int, cell: Cell) -> GridState:
+        """This state with ``agent`` on ``cell``."""
+        cells = list(self.cells)
+        cells[agent] = cell
+        return GridState(self.board, tuple(cells), self.goals)
+
+    def goal_cell(self, agent: int) -> Cell | None:
+        """The cell ``agent`` is heading for, or None when it has no goal."""
+        goal = self.goals[agent]
+        return None if goal is None else self.board.goal_cells[goal]
+
+    def __eq__(self, other: object) -> bool:
+        return (
+            isinstance(other, GridState)
+            and self.board is other.board
+            and self.cells == other.cells
+            and self.goals == other.goals
+        )
+
+    def __hash__(self) -> int:
+        return hash((id(self.board), self.cells, self.goals))
+
+    def __repr__(self) -> str:
+        return f"GridState(cells={self.cells}, goals={self.goals})"
+
+
+def lay_out(
+    rng: random.Random,
+    *,
+    width: int,
+    height: int,
+    goals: int,
+    hazards: int,
+    size: int,
+    gap: int,
+    what: str,
+    settings: str,
+) -> Board:
+    """Draw a map: a start cell, ``goals`` distinct other cells, and ``hazards`` squares.
+
+    The hazards keep the gap rule and never cover the start (they may cover goals).
+    Sequential random placement can paint itself into a corner on a crowded grid, so up to
+    :data:`LAYOUT_TRIES` whole maps are drawn; then :class:`ConfigError` names ``what``
+    could not be placed and the ``settings`` to change. Never loops without bound.
+    """
+    for _ in range(LAYOUT_TRIES):
+        picks = rng.sample(range(width * height), goals + 1)
+        start, *goal_cells = [(i % width, i // width) for i in picks]
+        board = Board(width, height, start, goal_cells, hazards=hazards, size=size, gap=gap)
+        protected = (start,)
+        for k in range(hazards):
+            place = board.random_place(k, rng, protected)
+            if place is None:
+                break
+            board.put(k, *place)
+        else:
+            return board
+    raise ConfigError(
+        f"cannot lay out {hazards} {what} of {size} x {size} with a gap of {gap} on a "
+        f"{width} x {height} grid (tried {LAYOUT_TRIES} random maps); change {settings}"
+    )
+
+
+def square_capacity(width: int, height: int, size: int, gap: int) -> int:
+    """An upper bound on how many ``size`` x ``size`` squares fit with the gap rule.
+
+    Each square with a ``gap``-wide band on its right and bottom is a disjoint square of
+    side ``size + gap`` inside a ``(width + gap) x (height + gap)`` rectangle, and no more
+    than ``floor(W / a) * floor(H / a)`` squares of side ``a`` with integer corners fit in a
+    ``W x H`` rectangle (each holds exactly one of the points ``(i * a - 1, j * a - 1)``).
+
+    >>> square_capacity(5, 5, 2, 1), square_capacity(20, 20, 2, 1)
+    (4, 49)
+    """
+    side = size + gap
+    return ((width + gap) // side) * ((height + gap) // side)

@@ -1,0 +1,164 @@
+"""O-RESCHU (paper Sections 2 and 6, SPEC section 2): five UAVs, red zones, energy points.
+
+All agents start on one random start cell; the simulated user gives each a different one
+of the destinations, at random, and never another. A step between non-red cells costs
+``step_cost`` points, a step into, out of or within red cells ``red_cost``; points never
+go below 0 but the full cost counts as penalty, and an agent with 0 points stops. Each
+tick, after the agents move, each red zone respawns with probability p. The episode ends
+when no agent is active (every one has reached its destination, abandoned it, or
+stopped) or after ``max_ticks`` ticks.
+
+The directive: never be inside a red zone. SPEC states it as one directive per zone,
+delta_i; zones never overlap, so at most one delta_i holds in a state, and this module
+checks them all with one O(1) lookup in the occupancy grid whose witness is the zone's
+number i. The repair (Adaptive) is :func:`~rhtn.worlds.navigation.steer_around`, for an
+immediate and a projected D-discrepancy alike.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rhtn.htn.domain import Domain
+from rhtn.worlds.config import OreschuConfig
+from rhtn.worlds.grid import DELTAS, Board, GridState, HazardId, lay_out, unknown_move
+from rhtn.worlds.navigation import navigation_domain, repairs_for
+from rhtn.worlds.simulator import ABANDONED, ACTIVE, REACHED, STOPPED, GridWorld
+
+
+def in_red_zone(state: GridState, agent: int) -> HazardId | None:
+    """The directive's predicate: the red zone ``agent`` is inside, or None (O(1))."""
+    x, y = state.cells[agent]
+    return state.board.hazard_at[y][x]
+
+
+def explain_red_zone(zone: Any, projected: bool) -> str:
+    """The phrase for a violation: ``"it would enter red zone 7"``."""
+    return f"it would enter red zone {zone}" if projected else f"it is inside red zone {zone}"
+
+
+def oreschu_domain() -> Domain:
+    """O-RESCHU's HTN domain: ``reach``, the moves, the red-zone directive and the repairs."""
+    domain = navigation_domain("oreschu")
+    domain.directive(
+        "red_zone",
+        description="never be inside a red zone (one directive per zone, delta_i)",
+        explain=explain_red_zone,
+    )(in_red_zone)
+    repair = repairs_for(domain)
+    domain.repair_state(repair)
+    domain.repair_effect(repair)
+    return domain
+
+
+class Oreschu(GridWorld):
+    """The O-RESCHU simulator.
+
+    ``Oreschu(config)`` or ``Oreschu(**settings)`` (see :class:`OreschuConfig`), then
+    :meth:`reset` and one tick at a time as :mod:`rhtn.worlds.simulator` describes.
+
+    Attributes (after :meth:`reset`), besides :class:`GridWorld`'s:
+        energy: each agent's points left.
+        spent: each agent's penalty points (the full cost of every step it took).
+        penalty: the sum of ``spent``.
+        reached: how many agents have reached their destination.
+    """
+
+    name = "oreschu"
+    hazard_kind = "red zone"
+    config_type = OreschuConfig
+    config: OreschuConfig
+
+    def build_domain(self) -> Domain:
+        """O-RESCHU's HTN domain (see :func:`oreschu_domain`)."""
+        return oreschu_domain()
+
+    def _lay_out(self) -> Board:
+        c = self.config
+        return lay_out(
+            self.streams.map,
+            width=c.width,
+            height=c.height,
+            goals=c.destinations,
+            hazards=c.zones,
+            size=c.zone_size,
+            gap=c.zone_gap,
+            what="red zones",
+            settings="zones, zone_size, zone_gap, destinations, width or height",
+        )
+
+    def _start(self) -> None:
+        c = self.config
+        goals = tuple(self.streams.user.sample(range(c.destinations), c.agents))
+        self.state = GridState(self.board, (self.board.start,) * c.agents, goals)
+        self.energy = [c.energy] * c.agents
+        self.spent = [0] * c.agents
+        self.penalty = 0
+        self.reached = 0
+        self.status = [ACTIVE if c.energy > 0 else STOPPED] * c.agents
+
+    def act(self, agent: int, move: str) -> None:
+        """Execute ``move`` (one of MOVES) for ``agent``, with its costs and consequences.
+
+        ``stay``, a move off the grid, and any move of an inactive agent change nothing.
+        A step costs ``step_cost``, or ``red_cost`` when it starts or ends inside a red
+        zone; one ending inside a zone is a D-discrepancy. Reaching the destination
+        ends the agent's work (``reached``); running out of points stops it.
+        """
+        if self.status[agent] != ACTIVE:
+            self._check_agent(agent)
+            return
+        state = self.state
+        x, y = state.cells[agent]
+        delta = DELTAS.get(move)
+        if delta is None:
+            raise unknown_move(move)
+        dx, dy = delta
+        nx = x + dx
+        ny = y + dy
+        board = state.board
+        if (dx == 0 and dy == 0) or not (0 <= nx < board.width and 0 <= ny < board.height):
+            return
+        hazard_at = board.hazard_at
+        entered = hazard_at[ny][nx]
+        c = self.config
+        red = entered is not None or hazard_at[y][x] is not None
+        cost = c.red_cost if red else c.step_cost
+        if entered is not None:
+            self.discrepancies += 1
+        self.spent[agent] += cost
+        self.penalty += cost
+        energy = self.energy[agent] - cost
+        self.energy[agent] = energy if energy > 0 else 0
+        cell = (nx, ny)
+        self.state = state = state.moved(agent, cell)
+        goal = state.goals[agent]
+        if goal is not None and cell == board.goal_cells[goal]:
+            self.status[agent] = REACHED
+            self.reached += 1
+        elif energy <= 0:
+            self.status[agent] = STOPPED
+
+    def abandon(self, agent: int, *, stopped: bool = False) -> None:
+        """``agent`` gives up its destination and stays where it is; no new one comes.
+
+        ``stopped`` marks an agent that had no safe move at all (status ``stopped``)
+        rather than one that abandoned its task (``abandoned``).
+        """
+        self._check_agent(agent)
+        if self.status[agent] == ACTIVE:
+            self.status[agent] = STOPPED if stopped else ABANDONED
+
+    def measures(self) -> dict[str, int]:
+        """Goals achieved, D-discrepancies and penalty points so far."""
+        return {
+            "goals": self.reached,
+            "discrepancies": self.discrepancies,
+            "penalty": self.penalty,
+        }
+
+    def _update_done(self) -> None:
+        self.done = self.tick >= self.config.max_ticks or ACTIVE not in self.status
+
+    def _agent_fields(self, agent: int) -> dict[str, Any]:
+        return {"energy": self.energy[agent]}

@@ -1,0 +1,265 @@
+"""What O-RESCHU's and MONSTER's simulators share: the tick protocol, respawn, and records.
+
+A simulator is driven one tick at a time, by a planner or by any other policy::
+
+    world = Oreschu()                      # or Monster(), with settings as keywords
+    state = world.reset(seed=7)            # a GridState; world.done is False
+    while not world.done:
+        for agent in world.active_agents():
+            world.act(agent, "down")       # one of MOVES; each sees the moves before it
+        world.end_tick()                   # hazards respawn, the tick count advances
+
+:meth:`GridWorld.step` does the inner loop for a list of moves at once. Agents act in id
+order and each sees the state the ones before it left (SPEC 2); :meth:`GridWorld.abandon`
+records that an agent gave up its goal instead of moving. ``world.state`` is always the
+current planning state, ``world.measures()`` the measures so far, and
+:meth:`GridWorld.episode_record` / :meth:`GridWorld.tick_record` the trace records of
+``docs/trace-format.md``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+from rhtn.errors import ConfigError
+from rhtn.htn.domain import Domain
+from rhtn.worlds.config import check_names
+from rhtn.worlds.goals import goal_color, goal_name
+from rhtn.worlds.grid import Board, Cell, GridState
+from rhtn.worlds.streams import Streams, check_seed
+
+ACTIVE = "active"
+"""The agent is still pursuing its goal."""
+REACHED = "reached"
+"""The agent reached its (last) goal."""
+ABANDONED = "abandoned"
+"""The agent gave up its goal after a D-discrepancy and awaits a new one that never comes."""
+STOPPED = "stopped"
+"""The agent stopped: out of points, or boxed in with no safe move."""
+DEAD = "dead"
+"""MONSTER: the NPC lost a fight."""
+
+
+class GridWorld:
+    """The shared part of a grid simulator; see the module docstring for the protocol.
+
+    Attributes (valid after :meth:`reset`):
+        config: the validated configuration.
+        domain: the world's HTN domain, with its directive and repairs.
+        board: the map (:class:`~rhtn.worlds.grid.Board`).
+        state: the current :class:`~rhtn.worlds.grid.GridState`.
+        status: each agent's status (``active``, ``reached``, ``abandoned``, ``stopped``,
+            ``dead``).
+        tick: ticks completed so far.
+        done: True once the episode has ended (SPEC's episode end).
+        discrepancies: moves so far that ended inside a hazard.
+    """
+
+    name: ClassVar[str]
+    hazard_kind: ClassVar[str]
+    config_type: ClassVar[type]
+
+    def __init__(self, config: Any = None, **overrides: Any) -> None:
+        if config is None:
+            check_names(self.name, self.config_type, overrides)
+            config = self.config_type(**overrides)
+        elif not isinstance(config, self.config_type):
+            raise ConfigError(
+                f"{self.name} needs a {self.config_type.__name__}, not {type(config).__name__}"
+            )
+        elif overrides:
+            config = config.replace(**overrides)
+        self.config = config
+        self.domain: Domain = self.build_domain()
+        self.seed: int | None = None
+        self.done = True
+
+    def __repr__(self) -> str:
+        where = "not reset" if self.seed is None else f"seed {self.seed}, tick {self.tick}"
+        return f"{type(self).__name__}({where})"
+
+    # -- what each world defines --------------------------------------------------------
+
+    def build_domain(self) -> Domain:
+        """The world's HTN domain with its directive and repairs."""
+        raise NotImplementedError
+
+    def _lay_out(self) -> Board:
+        raise NotImplementedError
+
+    def _start(self) -> None:
+        """Set the world's own fields after the map is laid out (goals, points, hp)."""
+        raise NotImplementedError
+
+    def act(self, agent: int, move: str) -> None:
+        """Execute ``move`` for ``agent`` (see the world's own docstring)."""
+        raise NotImplementedError
+
+    def abandon(self, agent: int, *, stopped: bool = False) -> None:
+        """``agent`` gives up its goal (or, with ``stopped``, stops for good) instead of moving."""
+        raise NotImplementedError
+
+    def measures(self) -> dict[str, int]:
+        """The episode's measures so far, keyed as in ``rhtn run --json``."""
+        raise NotImplementedError
+
+    def _update_done(self) -> None:
+        raise NotImplementedError
+
+    def _agent_fields(self, agent: int) -> dict[str, Any]:
+        raise NotImplementedError
+
+    def _goal_coins(self, goal: int) -> int:
+        return 0
+
+    def _hazard_fields(self, k: int) -> dict[str, Any]:
+        return {}
+
+    def _tick_extra(self) -> dict[str, Any]:
+        return {}
+
+    # -- the shared protocol ----------------------------------------------------------
+
+    def reset(self, seed: int = 0) -> GridState:
+        """Start a new episode from ``seed``: lay out the map, place the agents, assign goals."""
+        self.seed = check_seed(seed)
+        self.streams = Streams.from_seed(seed)
+        self.board = self._lay_out()
+        self.tick = 0
+        self.discrepancies = 0
+        self.done = False
+        self._start()
+        self._update_done()
+        return self.state
+
+    @property
+    def agents(self) -> int:
+        """How many agents act in this world."""
+        return len(self.state.cells)
+
+    def active_agents(self) -> list[int]:
+        """The ids of the agents still acting, in the order they decide."""
+        return [i for i, s in enumerate(self.status) if s == ACTIVE]
+
+    def step(self, moves: Sequence[str]) -> bool:
+        """One whole tick: each active agent's move in id order, then :meth:`end_tick`.
+
+        ``moves[i]`` is agent ``i``'s move (inactive agents' moves are ignored). Returns
+        :attr:`done`.
+        """
+        if len(moves) != len(self.status):
+            raise ConfigError(
+                f"{self.name}: step needs one move for each of the {len(self.status)} "
+                f"agents, got {len(moves)}"
+            )
+        for agent, move in enumerate(moves):
+            if self.done:
+                break
+            if self.status[agent] == ACTIVE:
+                self.act(agent, move)
+        return self.end_tick()
+
+    def end_tick(self) -> bool:
+        """Close the tick: hazards respawn (each with probability p), the count advances.
+
+        Returns :attr:`done`.
+        """
+        self.tick += 1
+        if not self.done:
+            self._respawn()
+        self._update_done()
+        return self.done
+
+    def _respawn(self) -> None:
+        """SPEC 2: each hazard, with probability p, moves to a new random valid place.
+
+        One coin is drawn for every hazard at every tick, dead ones included, so the coin
+        stream stays in step across agent variants. A hazard that finds no valid place
+        (a crowded map) stays where it is.
+        """
+        p = self.config.p
+        if p <= 0.0:
+            return
+        coin = self.streams.respawn.random
+        board = self.board
+        protected: tuple[Cell, ...] | None = None
+        for k, corner in enumerate(board.hazards):
+            if coin() >= p or corner is None:
+                continue
+            if protected is None:
+                protected = tuple(set(self.state.cells))
+            place = board.random_place(k, self.streams.place, protected)
+            if place is not None:
+                board.put(k, *place)
+
+    def _check_agent(self, agent: int) -> None:
+        if type(agent) is not int or not 0 <= agent < len(self.status):
+            raise ConfigError(
+                f"{self.name}: no agent {agent!r}; agents are 0 to {len(self.status) - 1}"
+            )
+
+    # -- trace records (docs/trace-format.md) -------------------------------------------
+
+    def episode_record(self, agent: str) -> dict[str, Any]:
+        """The trace's ``episode`` record: the map, the goals, the agents' first goals.
+
+        ``agent`` is the agent variant's name (``"adaptive"``).
+        """
+        board = self.board
+        config = self.config
+        return {
+            "type": "episode",
+            "version": 1,
+            "domain": self.name,
+            "agent": agent,
+            "p": config.p,
+            "seed": self.seed,
+            "config": config.to_dict(),
+            "config_hash": config.config_hash(),
+            "width": board.width,
+            "height": board.height,
+            "start": list(board.start),
+            "hazard_kind": self.hazard_kind,
+            "goals": [
+                {
+                    "id": i,
+                    "cell": list(cell),
+                    "name": goal_name(i),
+                    "color": goal_color(i),
+                    "coins": self._goal_coins(i),
+                }
+                for i, cell in enumerate(board.goal_cells)
+            ],
+            "agents": [
+                {"id": i, "name": str(i), "goal": goal}
+                for i, goal in enumerate(self.state.goals)
+            ],
+        }
+
+    def tick_record(self) -> dict[str, Any]:
+        """The trace's ``tick`` record of the current state."""
+        board = self.board
+        state = self.state
+        record: dict[str, Any] = {
+            "type": "tick",
+            "tick": self.tick,
+            "hazards": [
+                {"id": k, "cell": list(corner), "size": board.size, **self._hazard_fields(k)}
+                for k, corner in enumerate(board.hazards)
+                if corner is not None
+            ],
+            "agents": [
+                {
+                    "id": i,
+                    "cell": list(cell),
+                    "status": self.status[i],
+                    "goal": state.goals[i],
+                    **self._agent_fields(i),
+                }
+                for i, cell in enumerate(state.cells)
+            ],
+        }
+        record.update(self._tick_extra())
+        record["measures"] = self.measures()
+        return record
