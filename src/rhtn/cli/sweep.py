@@ -1,0 +1,109 @@
+"""``rhtn sweep``: run every (world, agent, p, episode) of a grid into a results directory."""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+from rhtn.lab.executors import BACKENDS
+
+HELP = "run a grid of episodes (worlds x agents x p x episodes) into DIR/results.sqlite"
+
+
+def add_backend_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options shared by ``sweep`` and ``reproduce``: where and how to run."""
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"worker processes or local Ray CPUs (default: the number of CPUs, {os.cpu_count()})",
+    )
+    parser.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        default="process",
+        help="serial, a local process pool (default), or Ray",
+    )
+    parser.add_argument(
+        "--ray-address",
+        default=None,
+        metavar="ADDR",
+        help="the Ray cluster to use with --backend ray (default: start a local Ray)",
+    )
+    parser.add_argument(
+        "--seed", type=int, default=0, help="base seed of the world seeds (default 0)"
+    )
+    parser.add_argument(
+        "--chunk",
+        type=int,
+        default=None,
+        metavar="N",
+        help="most episodes per task and per stored transaction (default: automatic, <= 200)",
+    )
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``rhtn sweep``."""
+    parser.add_argument(
+        "--world",
+        default="all",
+        help="oreschu, monster, a comma-separated list, or all (default)",
+    )
+    parser.add_argument(
+        "--agents",
+        default="compliant,nonadaptive,adaptive",
+        help="comma-separated agent variants (default: all three)",
+    )
+    parser.add_argument(
+        "--p",
+        default="0:0.5:0.05",
+        metavar="P",
+        help="respawn probabilities: start:stop:step, both ends included, or a "
+        "comma-separated list (default 0:0.5:0.05)",
+    )
+    parser.add_argument(
+        "--episodes", type=int, default=100, metavar="N", help="episodes per agent and p"
+    )
+    parser.add_argument(
+        "--out", default="results", metavar="DIR", help="results directory (default results)"
+    )
+    add_backend_arguments(parser)
+
+
+def describe(result: object) -> str:
+    """One line on what a sweep did."""
+    from rhtn.lab.sweep import SweepResult
+
+    assert isinstance(result, SweepResult)
+    rate = (
+        f", {result.ran / result.seconds:.0f} episodes/s" if result.ran and result.seconds else ""
+    )
+    return (
+        f"{result.total} episodes in {result.path}: {result.ran} run now, "
+        f"{result.already_stored} already stored ({result.seconds:.1f} s{rate})"
+    )
+
+
+def main(args: argparse.Namespace) -> int:
+    """Run the sweep; returns 0."""
+    from rhtn.lab.grid import Grid, parse_agents, parse_probabilities, parse_worlds
+    from rhtn.lab.sweep import run_sweep
+
+    grid = Grid(
+        worlds=parse_worlds(args.world),
+        agents=parse_agents(args.agents),
+        probabilities=parse_probabilities(args.p),
+        episodes=args.episodes,
+        base_seed=args.seed,
+    )
+    result = run_sweep(
+        grid,
+        args.out,
+        backend=args.backend,
+        workers=args.workers,
+        ray_address=args.ray_address,
+        chunk=args.chunk,
+    )
+    print(describe(result))
+    return 0

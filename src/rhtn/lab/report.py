@@ -1,0 +1,248 @@
+"""The report of a results directory: ``REPORT.md``, ``summary.csv`` and the figures.
+
+Everything is read back from ``DIR/results.sqlite``, so the report describes exactly the
+episodes stored, whichever sweeps produced them.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from rhtn.lab.claims import CLAIMS, FAILS, HOLDS, UNTESTED, Verdict, check_claims
+from rhtn.lab.figures import FIGURES_DIR, figure_name, plot_figures
+from rhtn.lab.grid import PAPER_AGENTS
+from rhtn.lab.measures import measure_label, measures_of, world_title
+from rhtn.lab.stats import Cell, summarise
+from rhtn.lab.store import ResultsStore
+
+#: The columns of ``summary.csv``, in order.
+SUMMARY_COLUMNS: tuple[str, ...] = (
+    "world",
+    "agent",
+    "p",
+    "measure",
+    "mean",
+    "ci_low",
+    "ci_high",
+    "n",
+)
+REPORT_FILE = "REPORT.md"
+SUMMARY_FILE = "summary.csv"
+
+
+@dataclass(frozen=True)
+class ReportFiles:
+    """The files a report wrote, and how many of the paper's claims hold."""
+
+    report: Path
+    summary: Path
+    figures: tuple[Path, ...]
+    verdicts: tuple[Verdict, ...]
+
+
+def load_cells(directory: str | Path) -> tuple[list[Cell], dict, dict[str, str], int]:
+    """The summaries of a results directory, its world configurations, its metadata and
+    its episode count.
+
+    Raises:
+        ResultsFileError: no usable results file in ``directory``.
+    """
+    with ResultsStore.open(directory) as store:
+        rows = store.rows()
+        configs = store.world_configs()
+        meta = store.meta()
+    return summarise(rows, measures_of), configs, meta, len(rows)
+
+
+def draw_figures(directory: str | Path) -> list[Path]:
+    """Draw the paper's figures of ``directory``'s results into ``directory/figures``."""
+    cells, _, _, _ = load_cells(directory)
+    return plot_figures(cells, Path(directory) / FIGURES_DIR)
+
+
+def _number(x: float) -> str:
+    """Full precision for the CSV; an undefined bound (n = 1) is an empty field."""
+    return "" if math.isnan(x) else repr(float(x))
+
+
+def write_summary_csv(cells: Sequence[Cell], path: str | Path) -> Path:
+    """Write one line per (world, agent, p, measure) with its mean, 95% CI and n."""
+    path = Path(path)
+    with path.open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle, lineterminator="\n")
+        writer.writerow(SUMMARY_COLUMNS)
+        for c in cells:
+            s = c.summary
+            writer.writerow(
+                (c.world, c.agent, c.p, c.measure, _number(s.mean), _number(s.ci_low),
+                 _number(s.ci_high), s.n)
+            )  # fmt: skip
+    return path
+
+
+def _cell_text(cell: Cell | None) -> str:
+    if cell is None:
+        return "–"
+    s = cell.summary
+    if math.isnan(s.ci_low):
+        return f"{s.mean:.3g} (n=1)"
+    return f"{s.mean:.3g} [{s.ci_low:.3g}, {s.ci_high:.3g}]"
+
+
+def _agents(cells: Sequence[Cell]) -> list[str]:
+    present = {c.agent for c in cells}
+    return [a for a in PAPER_AGENTS if a in present] + sorted(present - set(PAPER_AGENTS))
+
+
+def _results_tables(cells: Sequence[Cell]) -> list[str]:
+    lines: list[str] = []
+    for world in dict.fromkeys(c.world for c in cells):
+        world_cells = [c for c in cells if c.world == world]
+        agents = _agents(world_cells)
+        lines.append(f"### {world_title(world)}")
+        lines.append("")
+        for measure in measures_of(world):
+            index = {(c.agent, c.p): c for c in world_cells if c.measure == measure}
+            if not index:
+                continue
+            ps = sorted({p for _, p in index}, key=float)
+            lines.append(f"**{measure_label(world, measure)}** (`{measure}`)")
+            lines.append("")
+            lines.append("| p | " + " | ".join(a.capitalize() for a in agents) + " |")
+            lines.append("| ---: | " + " | ".join("---:" for _ in agents) + " |")
+            for p in ps:
+                row = " | ".join(_cell_text(index.get((a, p))) for a in agents)
+                lines.append(f"| {p} | {row} |")
+            lines.append("")
+    return lines
+
+
+def _claims_table(verdicts: Sequence[Verdict]) -> list[str]:
+    marks = {HOLDS: "holds", FAILS: "**does not hold**", UNTESTED: "not tested"}
+    lines = [
+        "| domain | measure | agent | paper | measured | verdict | why not |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for v in verdicts:
+        c = v.claim
+        measured = v.measured.replace("|", "/") or "–"
+        lines.append(
+            f"| {world_title(c.world)} | {c.measure} | {c.agent.capitalize()} | {c.paper} | "
+            f"{measured} | {marks[v.status]} | {v.why} |"
+        )
+    return lines
+
+
+def _configuration(
+    directory: Path, configs: dict, meta: dict[str, str], cells: Sequence[Cell], episodes: int
+) -> list[str]:
+    lines = [
+        f"- results file: `{directory / 'results.sqlite'}`, {episodes} episodes "
+        f"(made by {meta.get('created_by', 'an unknown rhtn')})",
+        f"- base seed: {meta.get('base_seed', 'not recorded')}; the episode with index k of "
+        "a world uses one world seed for every agent and every p, a hash of (base seed, "
+        "world, k)",
+    ]
+    for world, (config_hash, _config) in configs.items():
+        world_cells = [c for c in cells if c.world == world]
+        if not world_cells:
+            lines.append(f"- {world_title(world)}: configuration {config_hash}, no episodes")
+            continue
+        ns = [c.summary.n for c in world_cells]
+        ps = sorted({c.p for c in world_cells}, key=float)
+        per_cell = f"{min(ns)}" if min(ns) == max(ns) else f"{min(ns)} to {max(ns)} (incomplete)"
+        lines.append(
+            f"- {world_title(world)}: agents {', '.join(_agents(world_cells))}; p in "
+            f"{{{', '.join(ps)}}}; {per_cell} episodes per agent and p; configuration hash "
+            f"`{config_hash}`"
+        )
+    lines.append("")
+    for world, (_, config) in configs.items():
+        lines.append(f"<details><summary>{world_title(world)} configuration</summary>")
+        lines.append("")
+        lines.append("```json")
+        lines.append(json.dumps(config, indent=2, sort_keys=True))
+        lines.append("```")
+        lines.append("")
+        lines.append("</details>")
+        lines.append("")
+    return lines
+
+
+def write_report(directory: str | Path) -> ReportFiles:
+    """Write ``REPORT.md``, ``summary.csv`` and the figures of ``directory``'s results.
+
+    Raises:
+        ResultsFileError: no usable results file in ``directory``.
+    """
+    from rhtn import __version__
+
+    directory = Path(directory)
+    cells, configs, meta, episodes = load_cells(directory)
+    figures = plot_figures(cells, directory / FIGURES_DIR)
+    summary = write_summary_csv(cells, directory / SUMMARY_FILE)
+    verdicts = check_claims(cells)
+    tested = [v for v in verdicts if v.status != UNTESTED]
+    holding = sum(v.status == HOLDS for v in verdicts)
+
+    lines = [
+        "# R-HTN reproduction report",
+        "",
+        f"Written by `rhtn report` (rhtn {__version__}) from the stored episodes; the "
+        "experiment is the paper's Section 6 as fixed by SPEC section 4.",
+        "",
+        "## Configuration",
+        "",
+        *_configuration(directory, configs, meta, cells, episodes),
+        "## The paper's claims against the measured values",
+        "",
+        f"{holding} of the {len(tested)} claims tested hold "
+        f"({len(verdicts) - len(tested)} of {len(CLAIMS)} not tested on these results).",
+        "",
+        "How each claim is tested (fixed before any result was measured): a range holds "
+        "when at every p the 95% confidence interval of the mean overlaps it; a bound "
+        'when the interval reaches beyond it; "close to x" is the range x/1.25 to '
+        'x·1.25; "0" means a mean of 0 at every p; a trend needs the 95% interval of '
+        "the least-squares slope of the means over p on the claimed side of zero; "
+        '"fewest", "lowest" and "highest" compare the means over all p with every '
+        'other agent; "about half of X" and "about X\'s" need the ratio of those '
+        "means within a factor 1.25 of 0.5 or 1.",
+        "",
+        *_claims_table(verdicts),
+        "",
+        "## Figures",
+        "",
+    ]
+    for path in figures:
+        name = path.stem.replace("_", " ")
+        lines.append(f"![{name}]({FIGURES_DIR}/{path.name})")
+        lines.append("")
+    lines += [
+        "## Mean and 95% confidence interval per agent and p",
+        "",
+        "Each cell: mean [95% CI] over the episodes of that agent and p. The interval is "
+        "Student's t: mean ± t(0.975, n-1)·s/√n with s the sample standard deviation; "
+        "a single episode has no interval. The same numbers, unrounded, are in "
+        f"`{SUMMARY_FILE}`.",
+        "",
+        *_results_tables(cells),
+    ]
+    report = directory / REPORT_FILE
+    report.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
+    return ReportFiles(report, summary, tuple(figures), tuple(verdicts))
+
+
+__all__ = [
+    "SUMMARY_COLUMNS",
+    "ReportFiles",
+    "draw_figures",
+    "figure_name",
+    "load_cells",
+    "write_report",
+    "write_summary_csv",
+]

@@ -1,0 +1,119 @@
+"""The paper's claims table and each kind of check, on cells with known numbers."""
+
+import pytest
+
+from rhtn.lab.claims import CLAIMS, FAILS, HOLDS, UNTESTED, check_claims
+from rhtn.lab.stats import Cell, Summary
+
+
+def _cells(world, measure, agent, means, half=0.1, n=100):
+    """One cell per p = 0, 0.1, ... with the given means and CI half width."""
+    return [
+        Cell(world, agent, str(round(i / 10, 1)) if i else "0", measure,
+             Summary(m, m - half, m + half, n))
+        for i, m in enumerate(means)
+    ]  # fmt: skip
+
+
+def _verdict(cells, ident):
+    (verdict,) = [v for v in check_claims(cells) if v.claim.ident == ident]
+    return verdict
+
+
+def test_the_table_has_the_21_cells_of_spec_section_4():
+    assert len(CLAIMS) == 21
+    assert len({c.ident for c in CLAIMS}) == 21
+    assert {c.world for c in CLAIMS} == {"oreschu", "monster"}
+
+
+def test_range_and_rising_trend_hold_when_the_curve_rises_inside_the_range():
+    cells = _cells("oreschu", "goals", "compliant", [2.1, 2.3, 2.5, 2.7])
+    v = _verdict(cells, "oreschu.goals.compliant")
+    assert v.status == HOLDS
+    assert "2.1-2.7" in v.measured and "slope +2 per unit p" in v.measured
+    assert v.why == ""
+
+
+def test_range_fails_naming_the_probabilities_outside_it():
+    cells = _cells("oreschu", "goals", "nonadaptive", [2.2, 1.5, 1.4])
+    v = _verdict(cells, "oreschu.goals.nonadaptive")
+    assert v.status == FAILS
+    assert v.why == "The 95% interval lies below 2-2.5 at p = 0.1, 0.2 (2 of 3 probabilities)."
+
+
+def test_an_interval_that_overlaps_the_range_counts_as_consistent():
+    cells = _cells("oreschu", "goals", "adaptive", [3.95, 4.55], half=0.1)
+    assert _verdict(cells, "oreschu.goals.adaptive").status == HOLDS
+
+
+def test_a_flat_curve_does_not_show_a_trend():
+    cells = _cells("oreschu", "goals", "compliant", [2.5, 2.4, 2.6, 2.5])
+    v = _verdict(cells, "oreschu.goals.compliant")
+    assert v.status == FAILS
+    assert "includes 0, so no rising trend" in v.why
+
+
+def test_a_trend_the_wrong_way_says_so():
+    cells = _cells("oreschu", "discrepancies", "compliant", [4.2, 4.6, 5.0, 5.4])
+    v = _verdict(cells, "oreschu.discrepancies.compliant")
+    assert v.status == FAILS
+    assert "rises with p instead of falling" in v.why
+
+
+def test_a_trend_needs_three_probabilities():
+    cells = _cells("oreschu", "goals", "compliant", [2.5, 2.6])
+    v = _verdict(cells, "oreschu.goals.compliant")
+    assert v.status == UNTESTED
+    assert "three or more" in v.why
+
+
+def test_zero_holds_only_when_every_mean_is_zero():
+    zero = _cells("monster", "deaths", "adaptive", [0, 0, 0], half=0)
+    assert _verdict(zero, "monster.deaths.adaptive").status == HOLDS
+    some = _cells("monster", "deaths", "adaptive", [0, 0.02, 0], half=0.02)
+    v = _verdict(some, "monster.deaths.adaptive")
+    assert v.status == FAILS
+    assert "above 0 at 1 of 3 probabilities" in v.why
+
+
+def test_rankings_compare_the_means_over_all_p_with_every_other_agent():
+    cells = (
+        _cells("monster", "goals", "compliant", [1.0, 1.1])
+        + _cells("monster", "goals", "nonadaptive", [0.8, 0.9])
+        + _cells("monster", "goals", "adaptive", [1.5, 1.6])
+    )
+    verdicts = {v.claim.ident: v for v in check_claims(cells)}
+    assert verdicts["monster.goals.adaptive"].status == HOLDS
+    assert verdicts["monster.goals.nonadaptive"].status == HOLDS
+    assert verdicts["monster.goals.compliant"].status == HOLDS
+    assert "highest at 2 of 2 p" in verdicts["monster.goals.adaptive"].measured
+    swapped = (
+        _cells("monster", "goals", "compliant", [1.0, 1.1])
+        + _cells("monster", "goals", "nonadaptive", [1.2, 1.3])
+        + _cells("monster", "goals", "adaptive", [1.1, 1.1])
+    )
+    verdicts = {v.claim.ident: v for v in check_claims(swapped)}
+    assert verdicts["monster.goals.adaptive"].status == FAILS
+    assert (
+        verdicts["monster.goals.adaptive"].why == "Nonadaptive scored as high or higher over all p."
+    )
+    assert verdicts["monster.goals.compliant"].status == FAILS
+
+
+@pytest.mark.parametrize(
+    ("adaptive", "status"), [(75, HOLDS), (65, HOLDS), (100, FAILS), (50, FAILS)]
+)
+def test_about_half_is_a_ratio_within_a_factor_1_25_of_one_half(adaptive, status):
+    cells = _cells("oreschu", "penalty", "compliant", [150, 150]) + _cells(
+        "oreschu", "penalty", "adaptive", [adaptive, adaptive]
+    )
+    assert _verdict(cells, "oreschu.penalty.adaptive").status == status
+
+
+def test_claims_about_agents_or_worlds_not_swept_are_not_tested():
+    cells = _cells("oreschu", "penalty", "adaptive", [70, 72])
+    verdicts = {v.claim.ident: v for v in check_claims(cells)}
+    assert verdicts["oreschu.penalty.adaptive"].status == UNTESTED
+    assert "no compliant agent" in verdicts["oreschu.penalty.adaptive"].why
+    assert verdicts["monster.gold.adaptive"].status == UNTESTED
+    assert all(v.status == UNTESTED for k, v in verdicts.items() if k.startswith("monster"))

@@ -1,0 +1,50 @@
+"""The paper's seven figures: they exist, are PNG images of the right size, not blank."""
+
+from PIL import Image
+
+from rhtn.lab.figures import FIGURE_DPI, FIGURE_INCHES, figure_name, plot_figures
+from rhtn.lab.stats import Cell, Summary
+
+MEASURES = {
+    "oreschu": ("goals", "penalty", "discrepancies"),
+    "monster": ("goals", "gold", "deaths", "discrepancies"),
+}
+
+
+def _cells():
+    cells = []
+    for world, measures in MEASURES.items():
+        for k, agent in enumerate(("compliant", "nonadaptive", "adaptive")):
+            for i, p in enumerate(("0", "0.25", "0.5")):
+                for measure in measures:
+                    mean = 1.0 + k + 0.2 * i
+                    cells.append(
+                        Cell(world, agent, p, measure, Summary(mean, mean - 0.3, mean + 0.3, 10))
+                    )
+    return cells
+
+
+def test_seven_figures_in_the_papers_order(tmp_path):
+    paths = plot_figures(_cells(), tmp_path)
+    assert [p.name for p in paths] == [
+        "oreschu_goals.png", "oreschu_penalty.png", "oreschu_discrepancies.png",
+        "monster_goals.png", "monster_gold.png", "monster_deaths.png",
+        "monster_discrepancies.png",
+    ]  # fmt: skip
+
+
+def test_figures_are_non_blank_pngs_of_the_declared_size(tmp_path):
+    expected = (round(FIGURE_INCHES[0] * FIGURE_DPI), round(FIGURE_INCHES[1] * FIGURE_DPI))
+    for path in plot_figures(_cells(), tmp_path):
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        with Image.open(path) as image:
+            assert image.size == expected
+            colours = image.convert("RGB").getcolors(maxcolors=1_000_000)
+        assert len(colours) > 50  # lines, bands, text: far from a blank canvas
+
+
+def test_only_the_worlds_present_are_drawn_and_a_single_episode_draws_no_band(tmp_path):
+    cells = [Cell("monster", "adaptive", p, "gold", Summary(3.0, float("nan"), float("nan"), 1))
+             for p in ("0", "0.5")]  # fmt: skip
+    paths = plot_figures(cells, tmp_path)
+    assert [p.name for p in paths] == [figure_name("monster", "gold")]
