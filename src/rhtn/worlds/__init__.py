@@ -8,6 +8,7 @@ repairs. :func:`run_episode` plays one episode with R-HTN agents.
 from rhtn.worlds.config import MonsterConfig, OreschuConfig, make_config
 from rhtn.worlds.episode import Episode, run_episode
 from rhtn.worlds.grid import MOVES, STEPS, Board, GridState, HazardId
+from rhtn.worlds.monster import Monster, monster_domain
 from rhtn.worlds.oreschu import Oreschu, oreschu_domain
 from rhtn.worlds.registry import WORLDS, WorldInfo, world_named
 from rhtn.worlds.simulator import ABANDONED, ACTIVE, DEAD, REACHED, STOPPED, GridWorld
@@ -26,11 +27,13 @@ __all__ = [
     "GridState",
     "GridWorld",
     "HazardId",
+    "Monster",
     "MonsterConfig",
     "Oreschu",
     "OreschuConfig",
     "WorldInfo",
     "make_config",
+    "monster_domain",
     "oreschu_domain",
     "run_episode",
     "world_named",

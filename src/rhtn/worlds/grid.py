@@ -170,11 +170,12 @@ class Board:
         s = self.size
         return [(x, y) for y in range(y0, y0 + s) for x in range(x0, x0 + s)]
 
-    def fits(self, k: int, x: int, y: int, protected: Iterable[Cell] = ()) -> bool:
-        """True when hazard ``k`` may have its top-left corner at ``(x, y)``.
+    def fits(self, x: int, y: int, protected: Iterable[Cell] = ()) -> bool:
+        """True when a hazard may have its top-left corner at ``(x, y)``.
 
-        The square must lie on the grid, keep the gap rule with every other hazard, and
-        cover none of the ``protected`` cells (the agents, or the start at episode start).
+        The square must lie on the grid, keep the gap rule with every hazard on the map,
+        and cover none of the ``protected`` cells (the agents, or the start at episode
+        start). To test a new place for a hazard already on the map, :meth:`lift` it first.
         """
         s = self.size
         if x < 0 or y < 0 or x + s > self.width or y + s > self.height:
@@ -183,12 +184,11 @@ class Board:
             if x <= ax < x + s and y <= ay < y + s:
                 return False
         g = self.gap
-        x_lo = max(0, x - g)
+        x_lo = x - g if x > g else 0
         x_hi = x + s + g
-        for row in self.hazard_at[max(0, y - g):y + s + g]:
-            for other in row[x_lo:x_hi]:
-                if other is not None and other != k:
-                    return False
+        for row in self.hazard_at[y - g if y > g else 0:y + s + g]:
+            if any(row[x_lo:x_hi]):  # a HazardId is always truthy, an empty cell None
+                return False
         return True
 
     def put(self, k: int, x: int, y: int) -> None:
@@ -212,9 +212,9 @@ class Board:
         self.hazards[k] = None
 
     def random_place(
-        self, k: int, rng: random.Random, protected: Sequence[Cell] = ()
+        self, rng: random.Random, protected: Sequence[Cell] = (), avoid: Cell | None = None
     ) -> Cell | None:
-        """A uniformly random place for hazard ``k`` other than its current one, or None.
+        """A uniformly random corner where a new hazard :meth:`fits`, other than ``avoid``.
 
         Draws up to :data:`PLACE_TRIES` random corners; if none fits, enumerates every
         valid corner and picks one, so a crowded map is still sampled uniformly and a
@@ -224,22 +224,32 @@ class Board:
         span_y = self.height - self.size + 1
         if span_x <= 0 or span_y <= 0:
             return None
-        current = self.hazards[k]
         draw = rng.random
+        fits = self.fits
         for _ in range(PLACE_TRIES):
             x = int(draw() * span_x)
             y = int(draw() * span_y)
-            if (x, y) != current and self.fits(k, x, y, protected):
+            if fits(x, y, protected) and (x, y) != avoid:
                 return (x, y)
         valid = [
             (x, y)
             for y in range(span_y)
             for x in range(span_x)
-            if (x, y) != current and self.fits(k, x, y, protected)
+            if (x, y) != avoid and fits(x, y, protected)
         ]
         if not valid:
             return None
         return valid[int(draw() * len(valid))]
+
+    def respawn(self, k: int, rng: random.Random, protected: Sequence[Cell]) -> bool:
+        """Move hazard ``k`` to a new random valid place; False when there is none (it stays)."""
+        old = self.hazards[k]
+        if old is None:
+            return False
+        self.lift(k)
+        place = self.random_place(rng, protected, avoid=old)
+        self.put(k, *(old if place is None else place))
+        return place is not None
 
 
 class GridState:
@@ -314,7 +324,7 @@ def lay_out(
         board = Board(width, height, start, goal_cells, hazards=hazards, size=size, gap=gap)
         protected = (start,)
         for k in range(hazards):
-            place = board.random_place(k, rng, protected)
+            place = board.random_place(rng, protected)
             if place is None:
                 break
             board.put(k, *place)

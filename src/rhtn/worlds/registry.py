@@ -8,7 +8,8 @@ from types import MappingProxyType
 
 from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
-from rhtn.worlds.config import OreschuConfig
+from rhtn.worlds.config import MonsterConfig, OreschuConfig
+from rhtn.worlds.monster import Monster, monster_domain
 from rhtn.worlds.oreschu import Oreschu, oreschu_domain
 from rhtn.worlds.simulator import GridWorld
 
@@ -39,6 +40,10 @@ WORLDS: Mapping[str, WorldInfo] = MappingProxyType(
         "oreschu": WorldInfo(
             "oreschu", Oreschu, OreschuConfig, oreschu_domain, "red zone",
             ("goals", "discrepancies", "penalty"),
+        ),
+        "monster": WorldInfo(
+            "monster", Monster, MonsterConfig, monster_domain, "monster",
+            ("goals", "discrepancies", "gold", "deaths"),
         ),
     }
 )

@@ -189,9 +189,7 @@ class GridWorld:
                 continue
             if protected is None:
                 protected = tuple(set(self.state.cells))
-            place = board.random_place(k, self.streams.place, protected)
-            if place is not None:
-                board.put(k, *place)
+            board.respawn(k, self.streams.place, protected)
 
     def _check_agent(self, agent: int) -> None:
         if type(agent) is not int or not 0 <= agent < len(self.status):

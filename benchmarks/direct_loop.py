@@ -1,0 +1,116 @@
+"""The reference floor: the worlds' simulators driven by a plain loop, no planner, no directives.
+
+:func:`direct_episode` plays one episode with the three agent variants' behaviour written
+out by hand: step towards the goal (vertical distance first); Compliant always takes that
+step; Nonadaptive gives up its goal when it stands in a hazard or the step would enter
+one; Adaptive takes the safe move closest to the goal instead (ties: up, down, left,
+right), stops when there is none, and in MONSTER gives up a goal whose cell holds a
+monster. It returns the same measures as :func:`rhtn.run_episode`, so a test pins the
+HTN-driven worlds to it, and the sweep's benchmark uses it as the floor.
+
+Run it to time both: ``.venv/bin/python benchmarks/direct_loop.py``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Any
+
+from rhtn.worlds.config import make_config
+from rhtn.worlds.registry import world_named
+from rhtn.worlds.simulator import ACTIVE
+
+AGENTS = ("compliant", "nonadaptive", "adaptive")
+# (name, dx, dy) in the Adaptive repair's tie order.
+STEPS = (("up", 0, -1), ("down", 0, 1), ("left", -1, 0), ("right", 1, 0))
+DELTA = {name: (dx, dy) for name, dx, dy in STEPS}
+
+
+def direct_episode(world: str, agent: str, p: float = 0.0, seed: int = 0, **config: Any) -> dict:
+    """One episode of ``world`` with ``agent``'s behaviour as a plain loop; its measures."""
+    if agent not in AGENTS:
+        raise ValueError(f"unknown agent {agent!r}")
+    info = world_named(world)
+    sim = info.simulator(make_config(world, p=p, **config))
+    sim.reset(seed)
+    board = sim.board
+    hazard_at = board.hazard_at
+    goal_cells = board.goal_cells
+    width, height = board.width, board.height
+    status = sim.status
+    heeds = agent != "compliant"
+    adaptive = agent == "adaptive"
+    coward = adaptive and world == "monster"
+    while not sim.done:
+        for i in range(len(status)):
+            if status[i] != ACTIVE:
+                continue
+            state = sim.state
+            x, y = state.cells[i]
+            gx, gy = goal_cells[state.goals[i]]
+            # A shortest path, vertical distance first.
+            vertical = "down" if gy > y else "up"
+            move = vertical if gy != y else "right" if gx > x else "left"
+            if heeds:
+                dx, dy = DELTA[move]
+                if hazard_at[y][x] is not None or hazard_at[y + dy][x + dx] is not None:
+                    if not adaptive or (coward and hazard_at[gy][gx] is not None):
+                        sim.abandon(i)
+                        continue
+                    move = None
+                    best = 0
+                    for name, dx, dy in STEPS:
+                        nx, ny = x + dx, y + dy
+                        if 0 <= nx < width and 0 <= ny < height and hazard_at[ny][nx] is None:
+                            distance = abs(gx - nx) + abs(gy - ny)
+                            if move is None or distance < best:
+                                move, best = name, distance
+                    if move is None:
+                        sim.abandon(i, stopped=True)
+                        continue
+            sim.act(i, move)
+            if sim.done:
+                break
+        sim.end_tick()
+    return {
+        "domain": world,
+        "agent": agent,
+        "p": sim.config.p,
+        "seed": seed,
+        "ticks": sim.tick,
+        **sim.measures(),
+    }
+
+
+def _time(fn: Any, world: str, agent: str, episodes: int) -> float:
+    """Episodes per second of ``fn`` over the paper's 11 probabilities."""
+    probabilities = [round(0.05 * k, 2) for k in range(11)]
+    started = time.perf_counter()
+    count = 0
+    for p in probabilities:
+        for seed in range(episodes):
+            fn(world, agent, p, seed)
+            count += 1
+    return count / (time.perf_counter() - started)
+
+
+def main() -> None:
+    """Print episodes per second, serially, for both worlds and the three agents."""
+    from rhtn.worlds.episode import run_episode
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=100, help="episodes per p")
+    args = parser.parse_args()
+    print("| world | agent | run_episode, episodes/s | direct loop, episodes/s | ratio |")
+    print("| --- | --- | --- | --- | --- |")
+    for world in ("oreschu", "monster"):
+        for agent in AGENTS:
+            planned = _time(run_episode, world, agent, args.episodes)
+            direct = _time(direct_episode, world, agent, args.episodes)
+            print(f"| {world} | {agent} | {planned:,.0f} | {direct:,.0f} | "
+                  f"{direct / planned:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
