@@ -336,8 +336,10 @@ def check_claims(cells: Sequence[Cell], claims: Sequence[Claim] = CLAIMS) -> lis
                     claim,
                     UNTESTED,
                     "",
-                    f"the results hold no {claim.measure} of the {claim.agent} agent in "
-                    f"{world_title(claim.world)}",
+                    _sentence(
+                        f"the results hold no {claim.measure} of the {claim.agent} agent in "
+                        f"{world_title(claim.world)}"
+                    ),
                 )
             )
             continue

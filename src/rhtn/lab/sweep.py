@@ -16,7 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
-from rhtn.lab.executors import EpisodeFn, chunk_size, chunked, run_chunks
+from rhtn.errors import ConfigError
+from rhtn.lab.executors import BACKENDS, EpisodeFn, chunk_size, chunked, run_chunks
 from rhtn.lab.grid import Grid
 from rhtn.lab.progress import progress_bar
 from rhtn.lab.store import ResultsStore
@@ -37,14 +38,21 @@ class SweepResult:
 def world_configs(
     worlds: tuple[str, ...], overrides: Mapping[str, Mapping[str, Any]] | None = None
 ) -> dict[str, tuple[str, dict[str, Any]]]:
-    """world -> (config hash, config as a dict) from :func:`rhtn.worlds.make_config`."""
+    """world -> (config hash, settings) from :func:`rhtn.worlds.make_config`.
+
+    ``p`` is left out of both: it is what a sweep varies, recorded in every row.
+    """
     from rhtn.worlds import make_config
 
     overrides = overrides or {}
     out = {}
     for world in worlds:
+        if "p" in overrides.get(world, {}):
+            raise ConfigError(f"{world}: p is swept (--p), it cannot be a fixed setting")
         config = make_config(world, **overrides.get(world, {}))
-        out[world] = (config.config_hash(), config.to_dict())
+        settings = config.to_dict()
+        settings.pop("p", None)
+        out[world] = (config.config_hash(), settings)
     return out
 
 
@@ -82,7 +90,15 @@ def run_sweep(
     """
     if episode_fn is None:
         from rhtn import run_episode as episode_fn
-    workers = workers or os.cpu_count() or 1
+    if workers is None:
+        workers = os.cpu_count() or 1
+    # Bad arguments fail before the results directory is touched.
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ConfigError(f"--workers must be at least 1, got {workers}")
+    if backend not in BACKENDS:
+        raise ConfigError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+    if chunk is not None:
+        chunk_size(1, 1, chunk)  # validates it
     configs = world_configs(grid.worlds, overrides)
     started = time.perf_counter()
     with ResultsStore.open(out, create=True) as store:

@@ -1,0 +1,101 @@
+"""``rhtn sweep``: the grid from the command line, bad input, and resuming after SIGKILL."""
+
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+from rhtn.cli import main
+from rhtn.lab.store import RESULTS_FILE, ResultsStore
+
+TINY = ["--world", "oreschu", "--agents", "adaptive,compliant", "--episodes", "3"]
+
+
+def _count(directory):
+    with ResultsStore.open(directory) as store:
+        return store.count()
+
+
+def test_sweep_runs_the_grid_then_a_rerun_runs_nothing(tmp_path, capsys):
+    assert (
+        main(["sweep", *TINY, "--p", "0,0.5", "--out", str(tmp_path), "--backend", "serial"]) == 0
+    )
+    assert "12 episodes" in capsys.readouterr().out
+    assert main(["sweep", *TINY, "--p", "0:0.5:0.5", "--out", str(tmp_path)]) == 0
+    out, err = capsys.readouterr()
+    assert "0 run now, 12 already stored" in out
+    assert err == ""  # no progress bar when stderr is not a terminal
+    assert _count(tmp_path) == 12
+
+
+def test_p_from_a_range_and_from_a_list_are_the_same_episodes(tmp_path, capsys):
+    main(["sweep", *TINY, "--p", "0:0.3:0.15", "--out", str(tmp_path), "--backend", "serial"])
+    main(["sweep", *TINY, "--p", "0.15,0.3", "--out", str(tmp_path), "--backend", "serial"])
+    assert "0 run now, 12 already stored" in capsys.readouterr().out.splitlines()[-1]
+
+
+def _one_line_error(capsys, *fragments):
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert err.count("\n") == 1, err
+    for fragment in fragments:
+        assert fragment in err
+
+
+def test_bad_p_unknown_world_or_agent_exit_2_with_one_line(tmp_path, capsys):
+    out = str(tmp_path / "r")
+    assert main(["sweep", *TINY, "--p", "0:0.5", "--out", out]) == 2
+    _one_line_error(capsys, "rhtn sweep: error: --p '0:0.5'")
+    assert main(["sweep", "--world", "mars", "--out", out]) == 2
+    _one_line_error(capsys, "unknown world 'mars'")
+    assert main(["sweep", "--agents", "adaptive,hero", "--out", out]) == 2
+    _one_line_error(capsys, "unknown agent 'hero'")
+    assert main(["sweep", *TINY, "--workers", "0", "--out", out]) == 2
+    _one_line_error(capsys, "--workers must be at least 1")
+
+
+def test_a_corrupt_results_file_is_refused_and_kept(tmp_path, capsys):
+    garbage = b"not a database, but somebody's notes\n" * 100
+    (tmp_path / RESULTS_FILE).write_bytes(garbage)
+    assert main(["sweep", *TINY, "--p", "0", "--out", str(tmp_path)]) == 2
+    _one_line_error(capsys, str(tmp_path / RESULTS_FILE), "not an rhtn results file")
+    assert (tmp_path / RESULTS_FILE).read_bytes() == garbage
+
+
+def test_a_sweep_killed_mid_run_resumes_to_the_same_complete_results(tmp_path):
+    grid = ["--world", "oreschu", "--p", "0:0.5:0.05", "--episodes", "40"]
+    command = [sys.executable, "-m", "rhtn", "sweep", *grid, "--backend", "serial", "--chunk", "10"]
+    total = 3 * 11 * 40
+    killed = tmp_path / "killed"
+    child = subprocess.Popen([*command, "--out", str(killed)], stdout=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:  # wait for the first committed batches
+            if (killed / RESULTS_FILE).exists():
+                try:
+                    if _count(killed) >= 30:
+                        break
+                except Exception:  # the file is being created
+                    pass
+            time.sleep(0.01)
+        os.kill(child.pid, signal.SIGKILL)
+    finally:
+        child.wait()
+    assert child.returncode == -signal.SIGKILL
+    stored = _count(killed)  # opening runs SQLite's integrity check
+    assert 30 <= stored < total, "the kill should land mid-run"
+    assert stored % 10 == 0  # whole batches only
+
+    subprocess.run([*command, "--out", str(killed)], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(
+        [*command, "--out", str(tmp_path / "clean")], check=True, stdout=subprocess.DEVNULL
+    )
+    db = sqlite3.connect(killed / RESULTS_FILE)
+    keys = db.execute("SELECT COUNT(DISTINCT world || agent || p || episode) FROM episodes")
+    assert keys.fetchone()[0] == total
+    assert db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+    db.close()
+    with ResultsStore.open(killed) as a, ResultsStore.open(tmp_path / "clean") as b:
+        assert a.rows() == b.rows()
