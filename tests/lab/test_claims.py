@@ -117,3 +117,33 @@ def test_claims_about_agents_or_worlds_not_swept_are_not_tested():
     assert "no compliant agent" in verdicts["oreschu.penalty.adaptive"].why
     assert verdicts["monster.gold.adaptive"].status == UNTESTED
     assert all(v.status == UNTESTED for k, v in verdicts.items() if k.startswith("monster"))
+
+
+def test_a_miss_carries_its_cause_when_the_data_show_the_premise():
+    # Adaptive: goals rise with p, and at p = 0 the failing agents spent their 38 points.
+    cells = _cells("oreschu", "goals", "adaptive", [3.4, 4.9, 5.0]) + _cells(
+        "oreschu", "penalty", "adaptive", [103, 60, 55]
+    )
+    why = _verdict(cells, "oreschu.goals.adaptive").why
+    assert "back and forth until its 38 points run out (1.6 of 5 agents" in why
+    assert why.endswith(".")
+
+
+def test_no_cause_is_given_when_the_premise_is_absent():
+    # the same goals, but the agents that fail did not spend their points
+    cells = _cells("oreschu", "goals", "adaptive", [3.4, 4.9, 5.0]) + _cells(
+        "oreschu", "penalty", "adaptive", [20, 60, 55]
+    )
+    v = _verdict(cells, "oreschu.goals.adaptive")
+    assert v.status == FAILS and "back and forth" not in v.why
+    # Compliant penalty below range where discrepancies are not the lowest: no cause
+    cells = _cells("oreschu", "penalty", "compliant", [150, 130, 150]) + _cells(
+        "oreschu", "discrepancies", "compliant", [4.0, 5.0, 4.0]
+    )
+    v = _verdict(cells, "oreschu.penalty.compliant")
+    assert v.status == FAILS and "red steps" not in v.why
+    cells[3:] = _cells("oreschu", "discrepancies", "compliant", [5.0, 4.0, 5.0])
+    assert (
+        "at that probability the Compliant agents made the fewest red steps"
+        in _verdict(cells, "oreschu.penalty.compliant").why
+    )

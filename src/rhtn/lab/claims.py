@@ -162,6 +162,7 @@ class _Outcome:
     ok: bool | None  # None: not testable on these data
     measured: str
     why: str
+    failing: tuple[float, ...] = ()  # the probabilities where a range check failed
 
 
 def _fmt(x: float) -> str:
@@ -214,6 +215,7 @@ def _check_range(check: Check, series: dict[float, Summary]) -> _Outcome:
         measured,
         f"the 95% interval lies {' and '.join(parts)} ({len(below) + len(above)} of "
         f"{len(series)} probabilities)",
+        tuple(sorted(below + above)),
     )
 
 
@@ -316,6 +318,70 @@ def _check_against_agents(
     )
 
 
+# -- causes ---------------------------------------------------------------------------
+#
+# A failed check says how a claim misses; a cause says why. Each cause below was found by
+# looking into episodes of this project that missed the claim (their traces, not only
+# their means), and each speaks only when its premise can be read in the data given, so
+# results of another implementation or configuration do not inherit a stale reason.
+
+Series = dict[str, dict[str, dict[float, Summary]]]  # measure -> agent -> p -> summary
+
+#: Each O-RESCHU agent's points at the start (SPEC section 2).
+_ENERGY = 38
+_AGENTS_PER_EPISODE = 5
+
+
+def _cause_adaptive_goals(world: Series, failing: tuple[float, ...]) -> str | None:
+    """Adaptive reaching fewer goals with static red zones: one-step repairs that loop."""
+    goals, penalty = (
+        world.get("goals", {}).get("adaptive"),
+        world.get("penalty", {}).get("adaptive"),
+    )
+    if not goals or not penalty or len(goals) < 2:
+        return None
+    low_p, high_p = min(goals), max(goals)
+    lost = _AGENTS_PER_EPISODE - goals[low_p].mean
+    # Premise: goals rise with p, and at the lowest p the agents that fail have spent
+    # their points (an Adaptive agent never enters red, so points spent = steps walked).
+    if not (goals[low_p].mean < goals[high_p].mean and penalty[low_p].mean >= _ENERGY * lost):
+        return None
+    return (
+        f"the repair of SPEC section 2 replaces a blocked step by the single safe move "
+        f"closest to the goal, and in front of a red zone that never moves (p = "
+        f"{_fmt(low_p)}) this sends an agent back and forth until its {_ENERGY} points run "
+        f"out ({_fmt(lost)} of 5 agents an episode fail to arrive, having spent their "
+        f"points), while "
+        f"respawning zones break those loops, so the goals climb to "
+        f"{_fmt(goals[high_p].mean)} at p = {_fmt(high_p)} instead of staying at 4-4.5"
+    )
+
+
+def _fewest_red_steps(world: Series, failing: tuple[float, ...]) -> str | None:
+    """Compliant missing where it made the fewest D-discrepancies (red steps)."""
+    discrepancies = world.get("discrepancies", {}).get("compliant")
+    if not discrepancies or not failing or any(p not in discrepancies for p in failing):
+        return None
+    pooled = _pooled(discrepancies)
+    at = [discrepancies[p].mean for p in failing]
+    if not all(d < pooled for d in at):
+        return None
+    where = "at that probability" if len(failing) == 1 else "at those probabilities"
+    return (
+        f"{where} the Compliant agents made the fewest red steps (D-"
+        f"discrepancies {', '.join(_fmt(d) for d in at)} against {_fmt(pooled)} over all "
+        f"p), and a red step costs 20 of an agent's {_ENERGY} points, so fewer of them "
+        f"mean fewer penalty points and more agents with points left to arrive"
+    )
+
+
+_CAUSES = {
+    "oreschu.goals.adaptive": _cause_adaptive_goals,
+    "oreschu.goals.compliant": _fewest_red_steps,
+    "oreschu.penalty.compliant": _fewest_red_steps,
+}
+
+
 def check_claims(cells: Sequence[Cell], claims: Sequence[Claim] = CLAIMS) -> list[Verdict]:
     """Set every claim beside the measured values in ``cells``; one verdict per claim.
 
@@ -358,6 +424,14 @@ def check_claims(cells: Sequence[Cell], claims: Sequence[Claim] = CLAIMS) -> lis
         untested = [o.why for o in outcomes if o.ok is None]
         if failed:
             status, why = FAILS, "; ".join(failed)
+            cause = _CAUSES.get(claim.ident)
+            world = {
+                measure: agents for (w, measure), agents in by_series.items() if w == claim.world
+            }
+            failing = tuple(p for o in outcomes if o.ok is False for p in o.failing)
+            reason = cause(world, failing) if cause else None
+            if reason:
+                why += f": {reason}"
         elif untested:
             status, why = UNTESTED, "; ".join(untested)
         else:
