@@ -268,3 +268,26 @@ def make_config(world: str, **overrides: Any) -> OreschuConfig | MonsterConfig:
         ) from None
     check_names(world, config_type, overrides)
     return config_type(**overrides)  # type: ignore[return-value]
+
+
+def settings_from_text(world: str, items: list[str] | tuple[str, ...]) -> dict[str, Any]:
+    """Settings from ``key=value`` strings (the CLI's ``--set``), each read as its field's type.
+
+    >>> settings_from_text("oreschu", ["energy=50", "p=0.25"])
+    {'energy': 50, 'p': 0.25}
+    """
+    config_type = make_config(world).__class__
+    settings: dict[str, Any] = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise ConfigError(f"--set {item!r}: write a setting as key=value, e.g. energy=50")
+        check_names(world, config_type, {key: None})
+        kind = config_type.field_type(key)
+        try:
+            settings[key] = kind(text.strip())
+        except ValueError:
+            what = "an integer" if kind is int else "a number"
+            raise ConfigError(f"--set {item!r}: {key} takes {what}, not {text!r}") from None
+    return settings

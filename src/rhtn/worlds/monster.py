@@ -19,14 +19,16 @@ that when a repair is needed and its gold cell holds a monster, it abandons that
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
+from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
 from rhtn.rebel.directives import Discrepancy
 from rhtn.rebel.repairs import Abandon
 from rhtn.worlds.config import MonsterConfig
 from rhtn.worlds.goals import goal_name
-from rhtn.worlds.grid import DELTAS, Board, GridState, HazardId, lay_out, unknown_move
+from rhtn.worlds.grid import DELTAS, Board, Cell, GridState, HazardId, lay_out, unknown_move
 from rhtn.worlds.navigation import navigation_domain, repairs_for
 from rhtn.worlds.simulator import ABANDONED, ACTIVE, DEAD, REACHED, STOPPED, GridWorld
 
@@ -97,6 +99,9 @@ class Monster(GridWorld):
         """MONSTER's HTN domain (see :func:`monster_domain`)."""
         return monster_domain()
 
+    def _counts(self) -> tuple[int, int]:
+        return self.config.gold_cells, self.config.monsters
+
     def _lay_out(self) -> Board:
         c = self.config
         return lay_out(
@@ -111,8 +116,10 @@ class Monster(GridWorld):
             settings="monsters, monster_size, monster_gap, gold_cells, width or height",
         )
 
-    def _start(self) -> None:
+    def _start(self, cells: tuple[Cell, ...] | None, goals: Sequence[int | None] | None) -> None:
         c = self.config
+        if cells is not None and len(cells) != 1:
+            raise ConfigError(f"monster has one NPC, but {len(cells)} cells were given")
         self.coins = [c.coins] * c.gold_cells
         self.hp = c.npc_hp
         self.monster_hp = [c.monster_hp] * c.monsters
@@ -122,8 +129,13 @@ class Monster(GridWorld):
         self.assigned: list[int] = []
         self._last_reached = False
         self.status = [ACTIVE]
-        self.state = GridState(self.board, (self.board.start,), (None,))
-        self._assign_next()
+        self.state = GridState(self.board, cells or (self.board.start,), (None,))
+        first = None if goals is None else goals[0]
+        if first is None:
+            self._assign_next()
+        else:
+            self.assigned.append(first)
+            self.state = GridState(self.board, self.state.cells, (first,))
 
     def _assign_next(self) -> None:
         """The user's next goal: a random gold cell with gold, not assigned before, if any."""

@@ -17,11 +17,13 @@ immediate and a projected D-discrepancy alike.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
+from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
 from rhtn.worlds.config import OreschuConfig
-from rhtn.worlds.grid import DELTAS, Board, GridState, HazardId, lay_out, unknown_move
+from rhtn.worlds.grid import DELTAS, Board, Cell, GridState, HazardId, lay_out, unknown_move
 from rhtn.worlds.navigation import navigation_domain, repairs_for
 from rhtn.worlds.simulator import ABANDONED, ACTIVE, REACHED, STOPPED, GridWorld
 
@@ -73,6 +75,9 @@ class Oreschu(GridWorld):
         """O-RESCHU's HTN domain (see :func:`oreschu_domain`)."""
         return oreschu_domain()
 
+    def _counts(self) -> tuple[int, int]:
+        return self.config.destinations, self.config.zones
+
     def _lay_out(self) -> Board:
         c = self.config
         return lay_out(
@@ -87,15 +92,24 @@ class Oreschu(GridWorld):
             settings="zones, zone_size, zone_gap, destinations, width or height",
         )
 
-    def _start(self) -> None:
+    def _start(self, cells: tuple[Cell, ...] | None, goals: Sequence[int | None] | None) -> None:
         c = self.config
-        goals = tuple(self.streams.user.sample(range(c.destinations), c.agents))
-        self.state = GridState(self.board, (self.board.start,) * c.agents, goals)
+        if goals is None:
+            goals = self.streams.user.sample(range(c.destinations), c.agents)
+        if cells is None:
+            cells = (self.board.start,) * c.agents
+        if len(cells) != c.agents or len(goals) != c.agents:
+            raise ConfigError(
+                f"oreschu: agents={c.agents}, but {len(cells)} cells and {len(goals)} goals given"
+            )
+        self.state = GridState(self.board, cells, tuple(goals))
         self.energy = [c.energy] * c.agents
         self.spent = [0] * c.agents
         self.penalty = 0
         self.reached = 0
-        self.status = [ACTIVE if c.energy > 0 else STOPPED] * c.agents
+        self.status = [
+            ABANDONED if goal is None else ACTIVE if c.energy > 0 else STOPPED for goal in goals
+        ]
 
     def act(self, agent: int, move: str) -> None:
         """Execute ``move`` (one of MOVES) for ``agent``, with its costs and consequences.

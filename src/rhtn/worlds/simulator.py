@@ -88,8 +88,16 @@ class GridWorld:
     def _lay_out(self) -> Board:
         raise NotImplementedError
 
-    def _start(self) -> None:
-        """Set the world's own fields after the map is laid out (goals, points, hp)."""
+    def _start(self, cells: tuple[Cell, ...] | None, goals: Sequence[int | None] | None) -> None:
+        """Set the world's own fields once the board is there: agents, goals, points, hp.
+
+        ``cells`` and ``goals`` are None for a random episode (every agent on the start
+        cell, goals from the user); :meth:`set_up` passes a drawn map's.
+        """
+        raise NotImplementedError
+
+    def _counts(self) -> tuple[int, int]:
+        """The configuration's number of goal cells and of hazards."""
         raise NotImplementedError
 
     def act(self, agent: int, move: str) -> None:
@@ -126,10 +134,42 @@ class GridWorld:
         self.seed = check_seed(seed)
         self.streams = Streams.from_seed(seed)
         self.board = self._lay_out()
+        return self._begin(None, None)
+
+    def set_up(
+        self,
+        board: Board,
+        cells: Sequence[Cell],
+        goals: Sequence[int | None] | None = None,
+        *,
+        seed: int = 0,
+    ) -> GridState:
+        """Start an episode on a given map instead of a random one (a test's, a drawn one).
+
+        ``cells[i]`` is agent ``i``'s cell; ``goals[i]`` its goal index (O-RESCHU: None
+        for an agent with nothing to do, which starts ``abandoned``; MONSTER: the NPC's
+        first goal, None to let the user draw it). Without ``goals`` the user draws them
+        as in :meth:`reset`. ``seed`` seeds the user, respawns and fights.
+        """
+        config = self.config
+        goal_count, hazard_count = self._counts()
+        drawn = (board.width, board.height, len(board.goal_cells), len(board.hazards))
+        wanted = (config.width, config.height, goal_count, hazard_count)
+        if drawn != wanted:
+            raise ConfigError(
+                f"{self.name}: the board (width, height, goals, hazards) is {drawn}, "
+                f"but the configuration says {wanted}"
+            )
+        self.seed = check_seed(seed)
+        self.streams = Streams.from_seed(seed)
+        self.board = board
+        return self._begin(tuple(cells), goals)
+
+    def _begin(self, cells: tuple[Cell, ...] | None, goals: Any) -> GridState:
         self.tick = 0
         self.discrepancies = 0
         self.done = False
-        self._start()
+        self._start(cells, goals)
         self._update_done()
         return self.state
 

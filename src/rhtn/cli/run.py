@@ -1,0 +1,114 @@
+"""``rhtn run``: play one episode of O-RESCHU or MONSTER and print its measures.
+
+    rhtn run oreschu --agent adaptive --p 0.2 --seed 7
+    rhtn run monster --agent compliant --seed 3 --json --trace episode.jsonl
+    rhtn run oreschu --ascii --set energy=50 --set zones=5
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+from rhtn.errors import ConfigError, RhtnError
+
+HELP = "Play one episode of a world with an agent variant and print its measures."
+
+WORLD_NAMES = ("oreschu", "monster")
+AGENT_NAMES = ("compliant", "nonadaptive", "adaptive")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Declare ``rhtn run``'s arguments."""
+    parser.add_argument("world", choices=WORLD_NAMES, help="the task domain")
+    parser.add_argument(
+        "--agent", default="adaptive", choices=AGENT_NAMES, help="the agent variant"
+    )
+    parser.add_argument(
+        "--p", type=float, default=0.0, help="probability a hazard respawns at each tick (0-1)"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="the episode's seed (>= 0)")
+    parser.add_argument("--json", action="store_true", help="print the measures as one JSON object")
+    parser.add_argument("--trace", metavar="FILE", help="write the JSON Lines decision trace here")
+    parser.add_argument(
+        "--ascii", action="store_true", help="draw the grid as text after every tick"
+    )
+    parser.add_argument("--replay", metavar="FILE", help="write the browser replay page here")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="change a world setting, e.g. --set energy=50 (repeatable)",
+    )
+
+
+def main(args: argparse.Namespace) -> int:
+    """Run the episode; print the measures as a table or JSON."""
+    from rhtn.rebel.trace import TraceWriter
+    from rhtn.worlds.ascii import legend, render
+    from rhtn.worlds.config import settings_from_text
+    from rhtn.worlds.episode import Episode
+
+    settings = settings_from_text(args.world, args.set)
+    if "p" in settings:
+        raise ConfigError("--set p=...: give the respawn probability with --p")
+    episode = Episode(
+        args.world, args.agent, args.p, args.seed, record=args.replay is not None, **settings
+    )
+
+    def draw(world: Any) -> None:
+        if world.tick == 0:
+            print(legend(world), end="\n\n")
+        print(render(world), end="\n\n", flush=True)
+
+    on_tick = draw if args.ascii else None
+    if args.trace is None:
+        result = episode.run(on_tick)
+    else:
+        try:
+            writer = TraceWriter(args.trace)
+        except OSError as err:
+            raise RhtnError(f"cannot write the trace {args.trace}: {err.strerror}") from None
+        with writer:
+            episode.trace = writer
+            result = episode.run(on_tick)
+    records = result.pop("records", None)
+    if args.replay is not None:
+        _write_replay(records or [], args.replay)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(_table(result, episode))
+    return 0
+
+
+def _write_replay(records: list[dict[str, Any]], path: str) -> None:
+    try:
+        from rhtn.viz.replay import write_replay
+    except ImportError as err:
+        raise RhtnError(f"--replay needs rhtn.viz.replay, which cannot be loaded: {err}") from None
+    try:
+        write_replay(records, path)
+    except OSError as err:
+        raise RhtnError(f"cannot write the replay page {path}: {err.strerror}") from None
+
+
+def _table(result: dict[str, Any], episode: Any) -> str:
+    """The measures as a small aligned table, with each measure's bound where it has one."""
+    world = episode.world
+    config = world.config
+    bounds = {"goals": len(world.state.cells) if world.name == "oreschu" else config.goals}
+    if world.name == "monster":
+        bounds.update(gold=config.gold_cells * config.coins, deaths=1)
+    head = (
+        f"{result['domain']}, {result['agent']} agent, p {result['p']:g}, seed {result['seed']}"
+    )
+    keys = [k for k in result if k not in ("domain", "agent", "p", "seed")]
+    width = max(len(k) for k in keys)
+    lines = [head]
+    for key in keys:
+        bound = f" of {bounds[key]}" if key in bounds else ""
+        lines.append(f"  {key:<{width}}  {result[key]:>4}{bound}")
+    return "\n".join(lines)
