@@ -138,3 +138,11 @@ def test_cells_too_small_for_a_label_are_refused(trace):
 def test_paths_follow_the_hand_checked_route(trace):
     assert trace.paths(6) == {a: [list(c) for c in cells] for a, cells in PATHS.items()}
     assert trace.paths(0) == {0: [[2, 5]], 1: [[2, 5]]}
+
+
+def test_a_zone_over_the_start_shows_around_it(trace):
+    tick = dict(trace.ticks[0], hazards=[{"id": 1, "cell": [2, 4], "size": 2}])
+    image = paint(trace.episode, tick, cell_px=C)
+    assert dominant_colour(image, (2, 5), C) == rgb("zone")
+    assert image[5 * C + C // 2, 2 * C + C // 6 + 2].tolist() == list(rgb("start"))
+    assert image[5 * C + 2, 2 * C + 2].tolist() == list(rgb("zone"))

@@ -80,7 +80,7 @@ def paint(
     # The start cell goes over the paths, which all leave from it, so its label stays legible.
     start = tuple(episode["start"])
     on_start = sum(1 for a in agents if tuple(a["cell"]) == start)
-    _start(draw, start, on_start, c)
+    _start(draw, start, on_start, start in covered, c)
     _agents(draw, agents, colours, start, c)
     return np.asarray(image, dtype=np.uint8).copy()
 
@@ -179,16 +179,24 @@ def _goal(
         )
 
 
-def _start(draw: ImageDraw.ImageDraw, start: tuple[int, ...], on_start: int, c: int) -> None:
-    """The start cell with its "5s" label: the agents standing on it and "s" for start."""
-    box = cell_box(start, c)
-    draw.rectangle(box, fill=rgb("start"))
+def _start(
+    draw: ImageDraw.ImageDraw, start: tuple[int, ...], on_start: int, covered: bool, c: int
+) -> None:
+    """The start cell with its "5s" label: the agents standing on it and "s" for start.
+
+    A zone that respawned over the start shows around it: the start is drawn inset.
+    """
+    left, top, right, bottom = cell_box(start, c)
+    if covered:
+        inset = max(2, c // 6)
+        left, top, right, bottom = left + inset, top + inset, right - inset, bottom - inset
+    draw.rectangle((left, top, right, bottom), fill=rgb("start"))
     label = f"{on_start}s" if on_start else "s"
     _text(
         draw,
-        ((box[0] + box[2]) / 2, (box[1] + box[3]) / 2),
+        ((left + right) / 2, (top + bottom) / 2),
         label,
-        load_font(max(8, c // 2)),
+        load_font(max(8, c // 2 - (2 if covered else 0))),
         rgb("start_text"),
     )
 

@@ -240,11 +240,13 @@
     return agent.cell[0] === episode.start[0] && agent.cell[1] === episode.start[1];
   }
 
-  function drawStart(tick) {
+  // A zone that respawned over the start shows around it: the start is drawn inset.
+  function drawStart(tick, covered) {
     const count = tick.agents.filter(onStart).length;
-    fillCell(episode.start[0], episode.start[1], palette.start);
+    const under = covered.has(episode.start[0] + "," + episode.start[1]);
+    fillCell(episode.start[0], episode.start[1], palette.start, under ? Math.max(2, Math.floor(cell / 6)) : 0);
     text(count ? count + "s" : "s", (episode.start[0] + 0.5) * cell, (episode.start[1] + 0.5) * cell,
-      cell / 2, palette.start_text);
+      cell / 2 - (under ? 2 : 0), palette.start_text);
   }
 
   // Where each agent's disc is drawn: {x, y, r} in pixels; agents on the start cell are
@@ -423,7 +425,7 @@
     drawHazards(tick, covered);
     drawGoals(tick, covered);
     drawPaths(tick, state.index);
-    drawStart(tick);
+    drawStart(tick, covered);
     const placed = discs(tick);
     drawAgents(tick, placed);
     drawHighlight(tick, placed);
