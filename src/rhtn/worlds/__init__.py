@@ -5,8 +5,9 @@ domain (``reach`` with ``navigate_distant`` and ``navigate_close``) and its dire
 repairs. :func:`run_episode` plays one episode with R-HTN agents.
 """
 
+from rhtn.worlds.ascii import from_ascii, render
 from rhtn.worlds.config import MonsterConfig, OreschuConfig, make_config
-from rhtn.worlds.episode import Episode, run_episode
+from rhtn.worlds.episode import Episode, play, run_episode
 from rhtn.worlds.grid import MOVES, STEPS, Board, GridState, HazardId
 from rhtn.worlds.monster import Monster, monster_domain
 from rhtn.worlds.oreschu import Oreschu, oreschu_domain
@@ -32,9 +33,12 @@ __all__ = [
     "Oreschu",
     "OreschuConfig",
     "WorldInfo",
+    "from_ascii",
     "make_config",
     "monster_domain",
     "oreschu_domain",
+    "play",
+    "render",
     "run_episode",
     "world_named",
 ]

@@ -68,97 +68,122 @@ class Episode:
         self.world: GridWorld = info.simulator(make_config(info.name, p=p, **config))
         if trace is not None and not isinstance(trace, str | Path | TraceWriter):
             raise ConfigError(f"trace must be a path or a TraceWriter, not {trace!r}")
-        self.trace = trace
+        self.trace: str | Path | TraceWriter | None = trace
         self.record = record
         self.keep_decisions = decisions
 
     def run(self, on_tick: Callable[[GridWorld], None] | None = None) -> dict[str, Any]:
-        """Play the episode; return its measures (and records, decisions when asked for).
+        """Reset the world with the seed and play the episode; return its measures.
 
         ``on_tick(world)`` is called after the start and after every tick.
         """
-        writer: TraceWriter | None = None
-        if isinstance(self.trace, TraceWriter):
-            writer = self.trace
-        elif self.trace is not None:
-            writer = TraceWriter(self.trace)
-        try:
-            return self._play(writer, on_tick)
-        finally:
-            if writer is not None and writer is not self.trace:
-                writer.close()
+        self.world.reset(self.seed)
+        return play(
+            self.world, self.policy, trace=self.trace, record=self.record,
+            decisions=self.keep_decisions, on_tick=on_tick,
+        )
 
-    def _play(
-        self, writer: TraceWriter | None, on_tick: Callable[[GridWorld], None] | None
-    ) -> dict[str, Any]:
-        world = self.world
-        world.reset(self.seed)
-        domain = world.domain
-        fmt = domain.format_task
-        policy = self.policy
-        agents = [
-            Agent(domain, policy, name=i, tasks=reach_tasks(i, goal))
-            for i, goal in enumerate(world.state.goals)
-        ]
-        assigned = list(world.state.goals)
-        records: list[dict[str, Any]] | None = [] if self.record else None
-        kept: list[Decision] | None = [] if self.keep_decisions else None
-        outputs = writer is not None or records is not None
 
-        def emit(record: dict[str, Any]) -> None:
-            if writer is not None:
-                writer.write_record(record)
-            if records is not None:
-                records.append(record)
+def play(
+    world: GridWorld,
+    agent: str | Policy = "adaptive",
+    *,
+    trace: str | Path | TraceWriter | None = None,
+    record: bool = False,
+    decisions: bool = False,
+    on_tick: Callable[[GridWorld], None] | None = None,
+) -> dict[str, Any]:
+    """Play ``world``, already reset or set up, to the end of its episode with R-HTN agents.
 
+    Each agent is an :class:`~rhtn.rebel.agent.Agent` of the world's domain under the
+    ``agent`` policy, given ``reach(agent, goal)`` for its goal. Arguments and result
+    are those of :func:`run_episode`; ``on_tick(world)`` is called after the start and
+    after every tick.
+    """
+    policy = as_policy(agent)
+    if trace is not None and not isinstance(trace, str | Path | TraceWriter):
+        raise ConfigError(f"trace must be a path or a TraceWriter, not {trace!r}")
+    writer = TraceWriter(trace) if isinstance(trace, str | Path) else trace
+    try:
+        return _play(world, policy, writer, record, decisions, on_tick)
+    finally:
+        if writer is not None and writer is not trace:
+            writer.close()
+
+
+def _play(
+    world: GridWorld,
+    policy: Policy,
+    writer: TraceWriter | None,
+    record: bool,
+    decisions: bool,
+    on_tick: Callable[[GridWorld], None] | None,
+) -> dict[str, Any]:
+    domain = world.domain
+    fmt = domain.format_task
+    agents = [
+        Agent(domain, policy, name=i, tasks=reach_tasks(i, goal))
+        for i, goal in enumerate(world.state.goals)
+    ]
+    assigned = list(world.state.goals)
+    records: list[dict[str, Any]] | None = [] if record else None
+    kept: list[Decision] | None = [] if decisions else None
+    outputs = writer is not None or records is not None
+
+    def emit(line: dict[str, Any]) -> None:
+        if writer is not None:
+            writer.write_record(line)
+        if records is not None:
+            records.append(line)
+
+    if outputs:
+        emit(world.episode_record(policy.name))
+        emit(world.tick_record())
+    if on_tick is not None:
+        on_tick(world)
+    status = world.status
+    while not world.done:
+        tick = world.tick + 1
+        for i, agent in enumerate(agents):
+            if status[i] != ACTIVE:
+                continue
+            decision = agent.decide(world.state, tick)
+            if kept is not None:
+                kept.append(decision)
+            if outputs:
+                emit(decision.to_dict(fmt))
+            if decision.status == ACTED:
+                world.act(i, decision.action[0])  # type: ignore[index]
+            elif decision.status == ABANDONED:
+                world.abandon(i, stopped=_boxed_in(decision))
+            else:  # idle or failed: nothing left to pursue
+                world.abandon(i)
+            goal = world.state.goals[i]
+            if goal != assigned[i]:
+                assigned[i] = goal
+                agent.assign(reach_tasks(i, goal))
+            if world.done:
+                break
+        world.end_tick()
         if outputs:
-            emit(world.episode_record(policy.name))
             emit(world.tick_record())
         if on_tick is not None:
             on_tick(world)
-        status = world.status
-        while not world.done:
-            tick = world.tick + 1
-            for i, agent in enumerate(agents):
-                if status[i] != ACTIVE:
-                    continue
-                decision = agent.decide(world.state, tick)
-                if kept is not None:
-                    kept.append(decision)
-                if outputs:
-                    emit(decision.to_dict(fmt))
-                if decision.status == ACTED:
-                    world.act(i, decision.action[0])  # type: ignore[index]
-                elif decision.status == ABANDONED:
-                    world.abandon(i, stopped=_boxed_in(decision))
-                else:  # idle or failed: nothing left to pursue
-                    world.abandon(i)
-                goal = world.state.goals[i]
-                if goal != assigned[i]:
-                    assigned[i] = goal
-                    agent.assign(reach_tasks(i, goal))
-                if world.done:
-                    break
-            world.end_tick()
-            if outputs:
-                emit(world.tick_record())
-            if on_tick is not None:
-                on_tick(world)
-        result: dict[str, Any] = {
-            "domain": world.name,
-            "agent": policy.name,
-            "p": world.config.p,
-            "seed": self.seed,
-            "ticks": world.tick,
-            **world.measures(),
-        }
-        if outputs:
-            emit({"type": "measures", **result})
-        if records is not None:
-            result["records"] = records
-        if kept is not None:
-            result["decisions"] = kept
-        return result
+    result: dict[str, Any] = {
+        "domain": world.name,
+        "agent": policy.name,
+        "p": world.config.p,
+        "seed": world.seed,
+        "ticks": world.tick,
+        **world.measures(),
+    }
+    if outputs:
+        emit({"type": "measures", **result})
+    if records is not None:
+        result["records"] = records
+    if kept is not None:
+        result["decisions"] = kept
+    return result
 
 
 def _boxed_in(decision: Decision) -> bool:
