@@ -106,6 +106,14 @@ def test_render_reads_a_recorded_trace(tmp_path, trace_file):
     assert Image.open(gif).n_frames == LAST_TICK + 1
 
 
+def test_world_settings_change_like_rhtn_run(tmp_path):
+    out = tmp_path / "small.png"
+    argv = ["render", "oreschu", "--set", "width=12", "--set", "height=9", "--set", "zones=3"]
+    assert main([*argv, "--tick", "0", "--out", str(out)]) == 0
+    with Image.open(out) as image:
+        assert image.size == (12 * 24, 9 * 24 + 36)
+
+
 def test_a_tick_beyond_the_end_is_one_clear_error(tmp_path, trace_file, capsys):
     out = tmp_path / "map.png"
     assert main(["render", "--from-trace", str(trace_file), "--tick", "50", "--out", str(out)]) == 2
@@ -125,6 +133,12 @@ def test_a_tick_beyond_the_end_is_one_clear_error(tmp_path, trace_file, capsys):
         (["render", "oreschu", "--agent", "brave", "--out", "x.png"], "unknown agent 'brave'"),
         (["render", "oreschu", "--cell-px", "3", "--out", "x.png"], "--cell-px must be at least 8"),
         (["render", "oreschu", "--tick", "2", "--gif", "x.gif"], "a GIF shows every tick"),
+        (["render", "oreschu", "--set", "zonez=3", "--out", "x.png"], "zonez"),
+        (["render", "oreschu", "--set", "p=0.3", "--out", "x.png"], "give the respawn probabil"),
+        (
+            ["render", "--from-trace", "t.jsonl", "--set", "zones=3", "--out", "x.png"],
+            "a recorded trace is drawn as it is",
+        ),
     ],
 )
 def test_bad_requests_are_one_line_errors(tmp_path, monkeypatch, capsys, argv, message):

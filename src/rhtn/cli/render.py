@@ -2,6 +2,7 @@
 
     rhtn render oreschu --agent adaptive --p 0.2 --seed 7 --tick 4 --out map.png
     rhtn render monster --seed 3 --gif episode.gif
+    rhtn render oreschu --set width=12 --set height=12 --set zones=4 --out small.png
     rhtn render --from-trace episode.jsonl --tick 0 --out start.png
 
 The pictures are drawn as the paper's Figures 1 and 2: the grid, the red zones (or
@@ -30,6 +31,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--agent", default="adaptive", help="compliant, nonadaptive or adaptive")
     parser.add_argument("--p", type=float, default=0.0, help="hazard respawn probability")
     parser.add_argument("--seed", type=int, default=0, help="the episode's seed")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="change a world setting, as rhtn run does, e.g. --set energy=50 (repeatable)",
+    )
     parser.add_argument(
         "--from-trace",
         metavar="TRACE",
@@ -74,10 +82,18 @@ def _episode(args: argparse.Namespace) -> EpisodeTrace:
     if args.from_trace:
         if args.world:
             raise ConfigError("give a WORLD to play or --from-trace to read, not both")
+        if args.set:
+            raise ConfigError("--set changes a world to play; a recorded trace is drawn as it is")
         return load_trace(args.from_trace)
     if not args.world:
         raise ConfigError("give a WORLD to play (oreschu or monster) or --from-trace TRACE")
     from rhtn.worlds import run_episode
+    from rhtn.worlds.config import settings_from_text
 
-    result = run_episode(args.world, agent=args.agent, p=args.p, seed=args.seed, record=True)
+    settings = settings_from_text(args.world, args.set)  # the parser rhtn run uses
+    if "p" in settings:
+        raise ConfigError("--set p=...: give the respawn probability with --p")
+    result = run_episode(
+        args.world, agent=args.agent, p=args.p, seed=args.seed, record=True, **settings
+    )
     return check_records(result["records"], source=f"the {args.world} episode")
