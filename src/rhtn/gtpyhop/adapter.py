@@ -35,7 +35,7 @@ from rhtn.errors import DomainError
 from rhtn.gtpyhop.goals import (
     check_multigoal,
     check_unigoal,
-    goals_not_achieved,
+    multigoal_holds,
     unigoal_satisfied,
 )
 from rhtn.gtpyhop.states import copy_state
@@ -264,11 +264,11 @@ def _returned(fn: Callable[..., Any], task: str) -> str:
 
 
 def _reachieve_unigoal(state: Any, method: str, var: str, arg: Any, value: Any) -> list[Task]:
-    return [] if vars(state)[var].get(arg) == value else [(var, arg, value)]
+    return [] if unigoal_satisfied(state, var, arg, value) else [(var, arg, value)]
 
 
 def _reachieve_multigoal(state: Any, method: str, multigoal: Any) -> list[Task]:
-    return [(MULTIGOAL, multigoal)] if goals_not_achieved(state, multigoal) else []
+    return [] if multigoal_holds(state, multigoal) else [(MULTIGOAL, multigoal)]
 
 
 def _add_methods(

@@ -22,27 +22,60 @@ class GoalNotAchieved(RhtnError):
 
 def unigoal_satisfied(state: Any, var: str, arg: Any, value: Any) -> bool:
     """True when ``state.<var>[arg] == value``; a readable error if ``var`` is missing."""
-    bindings = vars(state).get(var)
-    if bindings is None or not hasattr(bindings, "get"):
-        what = "does not exist" if bindings is None else f"is a {type(bindings).__name__}"
-        raise RhtnError(
-            f"goal ({var!r}, {arg!r}, {value!r}) is about state variable {var!r}, which "
-            f"{what} in state {getattr(state, '__name__', state)!r}; GTPyhop state "
-            f"variables are dicts keyed by the goal's argument (state.{var} = {{}} is enough)"
-        )
-    return bindings.get(arg) == value
+    try:
+        return state.__dict__[var].get(arg) == value
+    except (KeyError, AttributeError):
+        raise _missing_variable(state, var, arg, value) from None
+
+
+def multigoal_holds(state: Any, multigoal: Any) -> bool:
+    """True when every binding of ``multigoal`` holds in ``state`` (checked in C, per variable)."""
+    variables = state.__dict__
+    for var, wanted in multigoal.__dict__.items():
+        if var == "__name__":
+            continue
+        bindings = variables.get(var)
+        if type(bindings) is dict:
+            # dict_items <= dict_items: every (arg, value) wanted is bound, compared in C.
+            if not wanted.items() <= bindings.items():
+                return False
+        elif goals_not_achieved(state, _only(multigoal, var)):
+            return False
+    return True
 
 
 def goals_not_achieved(state: Any, multigoal: Any) -> dict[str, dict[Any, Any]]:
     """The bindings of ``multigoal`` that are false in ``state``: ``{var: {arg: value}}``."""
     missing: dict[str, dict[Any, Any]] = {}
-    for var, wanted in vars(multigoal).items():
+    variables = state.__dict__
+    for var, wanted in multigoal.__dict__.items():
         if var == "__name__":
             continue
-        for arg, value in wanted.items():
-            if not unigoal_satisfied(state, var, arg, value):
-                missing.setdefault(var, {})[arg] = value
+        bindings = variables.get(var)
+        if bindings is None or not hasattr(bindings, "get"):
+            arg, value = next(iter(wanted.items()), (None, None))
+            raise _missing_variable(state, var, arg, value)
+        get = bindings.get
+        false = {arg: value for arg, value in wanted.items() if get(arg) != value}
+        if false:
+            missing[var] = false
     return missing
+
+
+def _only(multigoal: Any, var: str) -> Any:
+    part = object.__new__(type(multigoal))
+    part.__dict__.update({"__name__": multigoal.__name__, var: multigoal.__dict__[var]})
+    return part
+
+
+def _missing_variable(state: Any, var: str, arg: Any, value: Any) -> RhtnError:
+    bindings = vars(state).get(var)
+    what = "does not exist" if bindings is None else f"is a {type(bindings).__name__}"
+    return RhtnError(
+        f"goal ({var!r}, {arg!r}, {value!r}) is about state variable {var!r}, which "
+        f"{what} in state {getattr(state, '__name__', state)!r}; GTPyhop state "
+        f"variables are dicts keyed by the goal's argument (state.{var} = {{}} is enough)"
+    )
 
 
 def m_split_multigoal(state: Any, multigoal: Any) -> list[Any]:
@@ -65,7 +98,7 @@ def m_split_multigoal(state: Any, multigoal: Any) -> list[Any]:
 
 def check_unigoal(state: Any, method: str, var: str, arg: Any, value: Any) -> list[Any]:
     """GTPyhop's goal verification: ``[]`` if the unigoal holds, else raise."""
-    if vars(state)[var].get(arg) != value:
+    if not unigoal_satisfied(state, var, arg, value):
         raise GoalNotAchieved(
             f"method {method} did not achieve goal {var}[{arg!r}] = {value!r}"
         )
@@ -74,9 +107,9 @@ def check_unigoal(state: Any, method: str, var: str, arg: Any, value: Any) -> li
 
 def check_multigoal(state: Any, method: str, multigoal: Any) -> list[Any]:
     """GTPyhop's multigoal verification: ``[]`` if every binding holds, else raise."""
-    missing = goals_not_achieved(state, multigoal)
-    if missing:
+    if not multigoal_holds(state, multigoal):
         raise GoalNotAchieved(
-            f"method {method} did not achieve {multigoal}: still false: {missing}"
+            f"method {method} did not achieve {multigoal}: still false: "
+            f"{goals_not_achieved(state, multigoal)}"
         )
     return []
