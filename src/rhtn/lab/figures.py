@@ -26,6 +26,10 @@ FIGURES_DIR = "figures"
 # Fixed colours, so an agent looks the same in every figure.
 _COLOURS = {"compliant": "#d62728", "nonadaptive": "#7f7f7f", "adaptive": "#2ca02c"}
 _MARKERS = {"compliant": "o", "nonadaptive": "s", "adaptive": "^"}
+# Nonadaptive and Adaptive often share a line at 0 (discrepancies, deaths): Nonadaptive
+# is drawn dashed and on top, so both stay visible.
+_STYLES = {"nonadaptive": "--"}
+_ON_TOP = {"nonadaptive": 3}
 _WHAT_RESPAWNS = {"oreschu": "red zones", "monster": "monsters"}
 
 
@@ -69,6 +73,8 @@ def plot_figures(cells: Sequence[Cell], out_dir: str | Path) -> list[Path]:
                     xs,
                     means,
                     marker=_MARKERS.get(agent, "o"),
+                    linestyle=_STYLES.get(agent, "-"),
+                    zorder=_ON_TOP.get(agent, 2),
                     color=colour,
                     label=agent.capitalize(),
                 )

@@ -1,0 +1,118 @@
+"""Time the paper's reproduction (6,600 episodes) against the direct-loop floor, same run.
+
+Measures, on the episodes of ``rhtn reproduce`` (both worlds, three agents, 11 p, 100
+episodes, base seed 0):
+
+- ``direct loop``: :func:`direct_loop.direct_episode`, the worlds' simulators driven by a
+  plain loop with the agents' behaviour written out by hand: the floor;
+- ``run_episode loop``: :func:`rhtn.run_episode` in a plain loop, no store: the engine;
+- ``sweep serial`` / ``sweep 2 workers``: :func:`rhtn.lab.sweep.run_sweep` into a fresh
+  results directory: the engine plus chunking, the process pool and SQLite.
+
+Each is timed as wall-clock seconds and as CPU seconds (this process and its children),
+best of ``--repeat`` runs. Run: ``.venv/bin/python benchmarks/bench_reproduce.py``; it
+prints a Markdown table for BENCHMARKS.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from direct_loop import direct_episode
+from rhtn import run_episode
+from rhtn.lab.grid import Grid, paper_grid
+from rhtn.lab.sweep import run_sweep
+
+
+def _cpu() -> float:
+    """CPU seconds of this process and its waited-for children so far."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+def _timed(fn: Callable[[], object]) -> tuple[float, float]:
+    """(wall seconds, CPU seconds) of one call of ``fn``."""
+    cpu, wall = _cpu(), time.perf_counter()
+    fn()
+    return time.perf_counter() - wall, _cpu() - cpu
+
+
+def _loop(episode_fn: Callable[..., dict], grid: Grid) -> Callable[[], list[dict]]:
+    """A plain serial loop of ``episode_fn`` over every episode of ``grid``."""
+
+    def run() -> list[dict]:
+        return [episode_fn(s.world, s.agent, s.p_value, s.seed) for s in grid.specs()]
+
+    return run
+
+
+def _sweep(grid: Grid, backend: str, workers: int) -> Callable[[], object]:
+    """A sweep of ``grid`` into a fresh temporary results directory."""
+
+    def run() -> object:
+        with tempfile.TemporaryDirectory() as out:
+            return run_sweep(grid, out, backend=backend, workers=workers)
+
+    return run
+
+
+def _same_measures(grid: Grid) -> int:
+    """How many episodes the direct loop and run_episode disagree on (should be 0)."""
+    keys = ("ticks", "goals", "discrepancies", "penalty", "gold", "deaths")
+    differ = 0
+    for s in grid.specs():
+        a = run_episode(s.world, s.agent, s.p_value, s.seed)
+        b = direct_episode(s.world, s.agent, s.p_value, s.seed)
+        differ += any(a.get(k) != b.get(k) for k in keys)
+    return differ
+
+
+def main() -> None:
+    """Time every variant and print the table."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3, help="runs of each; the best counts")
+    parser.add_argument("--workers", type=int, default=2, help="workers of the parallel sweep")
+    args = parser.parse_args()
+    grid = paper_grid()
+    n = len(grid)
+    variants = {
+        "direct loop (floor), serial": _loop(direct_episode, grid),
+        "run_episode loop, serial": _loop(run_episode, grid),
+        "rhtn sweep, serial": _sweep(grid, "serial", 1),
+        f"rhtn sweep, process pool, {args.workers} workers": _sweep(grid, "process", args.workers),
+    }
+    best: dict[str, tuple[float, float]] = {}
+    for _ in range(args.repeat):
+        for name, fn in variants.items():  # interleaved, so load changes hit all alike
+            wall, cpu = _timed(fn)
+            if name not in best or wall < best[name][0]:
+                best[name] = (wall, cpu)
+    floor, floor_cpu = best["direct loop (floor), serial"]
+    print(f"{n} episodes; {os.cpu_count()} CPUs; best of {args.repeat}; Python "
+          f"{sys.version.split()[0]}")  # fmt: skip
+    print()
+    print("| variant | wall s | CPU s | episodes/s (wall) | wall / floor | CPU / floor |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: |")
+    for name, (wall, cpu) in best.items():
+        print(
+            f"| {name} | {wall:.2f} | {cpu:.2f} | {n / wall:,.0f} | {wall / floor:.2f} | "
+            f"{cpu / floor_cpu:.2f} |"
+        )
+    sample = Grid(grid.worlds, grid.agents, grid.probabilities, 10, grid.base_seed)
+    print()
+    print(f"direct loop vs run_episode, {len(sample)} episodes: "
+          f"{_same_measures(sample)} differ in a measure")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
