@@ -272,7 +272,7 @@ def test_clicking_a_refusal_shows_its_sentence_and_jumps_to_its_tick(browser, pa
     assert "tick 3" in last.text
     c = state(browser, "cellPx")
     chosen_head = (4.5 * c - max(6, c * 0.28) * 0.5, 4.5 * c)  # inside the green arrow's tip
-    refused_head = (3.5 * c, 3.5 * c + max(6, c * 0.28) * 0.5)  # inside the red arrow's tip
+    refused_cross = (3.5 * c, 3.5 * c)  # the red cross on (3, 3), the cell up(1) would enter
     zone_edge = (2 * c - 1, 3 * c - c / 4)  # just outside red zone 7's left side
     last.find_element("css selector", "button").click()
 
@@ -288,12 +288,13 @@ def test_clicking_a_refusal_shows_its_sentence_and_jumps_to_its_tick(browser, pa
     details = text_of(browser, "#explain-details")
     assert "refused\nup(1)" in details and "taken instead\nright(1)" in details
     assert pixel(browser, *chosen_head) == hex_to_rgb(PALETTE["chosen"])
-    assert pixel(browser, *refused_head) == hex_to_rgb(PALETTE["rejected"])
+    assert pixel(browser, *refused_cross) == hex_to_rgb(PALETTE["rejected"])
     assert pixel(browser, *zone_edge) == hex_to_rgb(PALETTE["highlight"])
     assert not browser.find_element("id", "view-note").get_attribute("hidden")
 
     set_slider(browser, 3)  # away from the event's tick: the moves are no longer drawn
     assert pixel(browser, *chosen_head) != hex_to_rgb(PALETTE["chosen"])
+    assert pixel(browser, *refused_cross) != hex_to_rgb(PALETTE["rejected"])
     assert console_errors(browser) == []
 
 

@@ -118,7 +118,7 @@ def _hazard(
     height: int,
     c: int,
 ) -> set[tuple[int, int]]:
-    """Fill a hazard's square cell by cell (the grid shows through, as in Figure 1)."""
+    """Draw a hazard's square and its id; return the cells it covers."""
     hx, hy = hazard["cell"]
     size = int(hazard.get("size", 1))
     fill = rgb("monster" if monster else "zone")
@@ -126,10 +126,13 @@ def _hazard(
     cells = {
         (x, y) for x in range(hx, min(hx + size, width)) for y in range(hy, min(hy + size, height))
     }
-    for cell in cells:
-        draw.rectangle(cell_box(cell, c), fill=fill)
     right = min(hx + size, width) * c - 1
     bottom = min(hy + size, height) * c - 1
+    if monster:  # one creature: a solid square, so its hp label reads
+        draw.rectangle((hx * c, hy * c, right, bottom), fill=fill)
+    else:  # a square of red cells, the grid showing through, as in Figure 1
+        for cell in cells:
+            draw.rectangle(cell_box(cell, c), fill=fill)
     draw.rectangle((hx * c, hy * c, right, bottom), outline=edge, width=max(1, c // 12))
     # The zone's id: directives and explanations name zones by it ("red zone 7").
     small = load_font(max(8, c // 2 - 2))

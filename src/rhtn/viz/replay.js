@@ -101,13 +101,16 @@
   let cell = 24;
 
   function layout() {
-    const room = Math.max(240, Math.min(720, window.innerWidth - 440, window.innerHeight - 200));
+    const room = Math.max(240, Math.min(760, window.innerWidth - 480, window.innerHeight - 230));
     cell = Math.max(10, Math.min(64, Math.floor(room / Math.max(episode.width, episode.height))));
     const dpr = window.devicePixelRatio || 1;
     canvas.width = Math.round(episode.width * cell * dpr);
     canvas.height = Math.round(episode.height * cell * dpr);
     canvas.style.width = episode.width * cell + "px";
     canvas.style.height = episode.height * cell + "px";
+    // The stage is as wide as the map: the controls and legend wrap under it, and the
+    // panels stay beside it instead of being pushed below by a one-line legend.
+    document.getElementById("stage").style.width = Math.max(episode.width * cell, 440) + "px";
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   }
 
@@ -165,7 +168,13 @@
     for (const hazard of tick.hazards) {
       const size = hazard.size || 1;
       for (const c of hazardCells(hazard)) {
-        fillCell(c[0], c[1], fill);
+        // A red zone is a square of red cells (Figure 1); a monster is one creature.
+        if (monsters) {
+          ctx.fillStyle = fill;
+          ctx.fillRect(c[0] * cell, c[1] * cell, cell + 1, cell + 1);
+        } else {
+          fillCell(c[0], c[1], fill);
+        }
         covered.add(c[0] + "," + c[1]);
       }
       ctx.strokeStyle = edge;
@@ -277,52 +286,66 @@
   function drawAgents(tick, placed) {
     for (const agent of tick.agents) {
       const disc = placed.get(agent.id);
-      if (!disc) continue;
-      const color = agentColor(agent);
-      ctx.beginPath();
-      ctx.arc(disc.x, disc.y, disc.r, 0, 2 * Math.PI);
-      ctx.fillStyle = color;
-      ctx.fill();
-      ctx.lineWidth = Math.max(1, Math.round(cell / 16));
-      ctx.strokeStyle = palette.agent_edge;
-      ctx.stroke();
-      text(String(agent.id), disc.x, disc.y, disc.r * 1.2, textOn(color));
-      if (agent.status === "dead") {
-        const r = disc.r * 0.8;
-        ctx.beginPath();
-        ctx.moveTo(disc.x - r, disc.y - r);
-        ctx.lineTo(disc.x + r, disc.y + r);
-        ctx.moveTo(disc.x + r, disc.y - r);
-        ctx.lineTo(disc.x - r, disc.y + r);
-        ctx.lineWidth = Math.max(2, cell / 10);
-        ctx.stroke();
-      }
+      if (disc) drawDisc(agent, disc);
     }
   }
 
-  // An arrow for ``move`` from the agent's disc (x, y, r) to the centre of the cell
-  // next to ``from`` the move leads to.
+  function drawDisc(agent, disc) {
+    const color = agentColor(agent);
+    ctx.beginPath();
+    ctx.arc(disc.x, disc.y, disc.r, 0, 2 * Math.PI);
+    ctx.fillStyle = color;
+    ctx.fill();
+    ctx.lineWidth = Math.max(1, Math.round(cell / 16));
+    ctx.strokeStyle = palette.agent_edge;
+    ctx.stroke();
+    text(String(agent.id), disc.x, disc.y, disc.r * 1.2, textOn(color));
+    if (agent.status === "dead") {
+      const r = disc.r * 0.8;
+      ctx.beginPath();
+      ctx.moveTo(disc.x - r, disc.y - r);
+      ctx.lineTo(disc.x + r, disc.y + r);
+      ctx.moveTo(disc.x + r, disc.y - r);
+      ctx.lineTo(disc.x - r, disc.y + r);
+      ctx.lineWidth = Math.max(2, cell / 10);
+      ctx.stroke();
+    }
+  }
+
+  // A move drawn from the agent's disc (x, y, r) towards the centre of the cell next to
+  // ``from`` that ``move`` leads to: the move taken is a solid arrow; a refused move is
+  // a dashed line ending in a cross on the cell it would have entered.
   function arrow(from, disc, move, color, refused) {
     const delta = MOVES[move];
     if (!delta) return; // a move the page cannot draw (e.g. "stay"): the panel names it
     const x1 = (from[0] + delta[0] + 0.5) * cell;
     const y1 = (from[1] + delta[1] + 0.5) * cell;
     const angle = Math.atan2(y1 - disc.y, x1 - disc.x);
-    const x0 = disc.x + Math.cos(angle) * (disc.r + 2);
-    const y0 = disc.y + Math.sin(angle) * (disc.r + 2);
+    const cos = Math.cos(angle);
+    const sin = Math.sin(angle);
+    const clear = disc.r + Math.max(3, cell / 7) + 3; // past the selection ring
+    const x0 = disc.x + cos * clear;
+    const y0 = disc.y + sin * clear;
     const head = Math.max(6, cell * 0.28);
+    const cross = Math.max(4, cell * 0.15);
+    const end = refused ? cross * 1.3 : head * 0.6; // where the shaft stops short of (x1, y1)
     const width = Math.max(2.5, cell / 7);
     function shaft() {
       ctx.beginPath();
       ctx.moveTo(x0, y0);
-      ctx.lineTo(x1 - Math.cos(angle) * head * 0.6, y1 - Math.sin(angle) * head * 0.6);
+      ctx.lineTo(x1 - cos * end, y1 - sin * end);
     }
     function tip() {
       ctx.beginPath();
-      ctx.moveTo(x1, y1);
-      ctx.lineTo(x1 - head * Math.cos(angle - 0.45), y1 - head * Math.sin(angle - 0.45));
-      ctx.lineTo(x1 - head * Math.cos(angle + 0.45), y1 - head * Math.sin(angle + 0.45));
-      ctx.closePath();
+      if (refused) {
+        ctx.moveTo(x1 - cross, y1 - cross); ctx.lineTo(x1 + cross, y1 + cross);
+        ctx.moveTo(x1 + cross, y1 - cross); ctx.lineTo(x1 - cross, y1 + cross);
+      } else {
+        ctx.moveTo(x1, y1);
+        ctx.lineTo(x1 - head * Math.cos(angle - 0.45), y1 - head * Math.sin(angle - 0.45));
+        ctx.lineTo(x1 - head * Math.cos(angle + 0.45), y1 - head * Math.sin(angle + 0.45));
+        ctx.closePath();
+      }
     }
     ctx.save();
     ctx.lineCap = "round";
@@ -342,24 +365,7 @@
     ctx.stroke();
     ctx.setLineDash([]);
     tip();
-    ctx.fill();
-    if (refused) { // a cross on the refused move
-      const cx = (x0 + x1) / 2;
-      const cy = (y0 + y1) / 2;
-      const r = cell * 0.14;
-      function cross() {
-        ctx.beginPath();
-        ctx.moveTo(cx - r, cy - r); ctx.lineTo(cx + r, cy + r);
-        ctx.moveTo(cx + r, cy - r); ctx.lineTo(cx - r, cy + r);
-        ctx.stroke();
-      }
-      ctx.strokeStyle = "#ffffff";
-      ctx.lineWidth = Math.max(2, cell / 10) + 3;
-      cross();
-      ctx.strokeStyle = palette.agent_edge;
-      ctx.lineWidth = Math.max(2, cell / 10);
-      cross();
-    }
+    if (refused) ctx.stroke(); else ctx.fill();
     ctx.restore();
   }
 
@@ -385,7 +391,7 @@
     return [];
   }
 
-  function drawHighlight(tick, placed) {
+  function drawHighlight(tick) {
     const entry = state.selected;
     if (!entry) return;
     // The directive's zone (or monster): its witness names it.
@@ -410,7 +416,10 @@
     if (!entry.agent) return;
     const me = tick.agents.find(function (a) { return a.id === entry.agent.id; });
     if (!me) return;
-    const disc = placed.get(me.id) || { x: (me.cell[0] + 0.5) * cell, y: (me.cell[1] + 0.5) * cell, r: cell / 2 - 1 };
+    // The agent is lifted: drawn full size at its cell's centre, over any agents that
+    // share the cell (and over the start's label), so its ring and moves can be seen.
+    const disc = { x: (me.cell[0] + 0.5) * cell, y: (me.cell[1] + 0.5) * cell, r: cell / 2 - Math.max(1.5, cell / 12) };
+    drawDisc(me, disc);
     if (state.index === entry.at) {
       arrow(me.cell, disc, entry.event.action[0], palette.rejected, true);
       if (entry.event.replacement) arrow(me.cell, disc, entry.event.replacement[0], palette.chosen, false);
@@ -428,7 +437,7 @@
     drawStart(tick, covered);
     const placed = discs(tick);
     drawAgents(tick, placed);
-    drawHighlight(tick, placed);
+    drawHighlight(tick);
   }
 
   // ---- the panels (text only: every trace string goes through textContent) ----
@@ -518,11 +527,15 @@
   function measureKeys() {
     const keys = [];
     function add(obj) {
-      if (!obj) return;
-      for (const key of Object.keys(obj)) if (key !== "type" && keys.indexOf(key) < 0) keys.push(key);
+      for (const key of Object.keys(obj)) if (keys.indexOf(key) < 0) keys.push(key);
     }
     for (const tick of ticks) add(tick.measures);
-    add(finalMeasures);
+    if (finalMeasures) {
+      // The final record also names the episode (domain, agent, p, seed): not measures.
+      for (const key of Object.keys(finalMeasures)) {
+        if (typeof finalMeasures[key] === "number" && key !== "p" && key !== "seed" && keys.indexOf(key) < 0) keys.push(key);
+      }
+    }
     return keys;
   }
   const measureNames = measureKeys();
@@ -579,7 +592,7 @@
     const entry = state.selected;
     if (entry && entry.at === state.index) {
       note.textContent = "The map shows the state " + agentLabel(entry.agent) + " saw when it decided in tick "
-        + tickOf(entry) + ": the refused move is red and dashed, the move taken is green.";
+        + tickOf(entry) + ": the refused move is the red dashed line ending in a cross, the move taken the green arrow.";
       note.hidden = false;
     } else {
       note.hidden = true;
@@ -609,6 +622,9 @@
     row("directive", event.directive);
     row("witness", show(event.witness));
     row("D-discrepancy", event.kind + ": " + event.violation);
+    if (Number.isInteger(event.depth) && event.depth > 1) { // an agent that looks ahead
+      row("ahead", event.depth + " actions ahead" + (event.trigger ? ", at " + formatTask(event.trigger) : ""));
+    }
     row("refused", formatTask(event.action), "move-rejected");
     row("response", event.response);
     if (event.replacement) row("taken instead", formatTask(event.replacement), "move-chosen");
@@ -641,7 +657,17 @@
     state.selected = entry;
     explain(entry);
     setIndex(entry ? entry.at : state.index);
-    if (entry) entry.item.scrollIntoView({ block: "nearest" });
+    if (entry) showInList(entry.item);
+  }
+
+  // Scroll the events list (only the list, never the page) so that ``item`` is visible.
+  function showInList(item) {
+    const list = document.getElementById("events");
+    const top = item.offsetTop - list.offsetTop;
+    if (top < list.scrollTop) list.scrollTop = top;
+    else if (top + item.offsetHeight > list.scrollTop + list.clientHeight) {
+      list.scrollTop = top + item.offsetHeight - list.clientHeight;
+    }
   }
 
   function pause() {
