@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from episode_traces import GOALS, PATHS, oreschu_records
+from episode_traces import GOALS, PATHS, monster_records, oreschu_records
 from rhtn.rebel.trace import TraceError
 from rhtn.viz.palette import PALETTE, hex_to_rgb
 from rhtn.viz.records import check_records
@@ -141,7 +141,8 @@ def pages(tmp_path_factory):
     plain, injected = folder / "episode.html", folder / "injected.html"
     write_replay(oreschu_records(), plain)
     write_replay(injected_records(), injected)
-    return {"plain": plain, "injected": injected}
+    write_replay(monster_records(), folder / "monster.html")
+    return {"plain": plain, "injected": injected, "monster": folder / "monster.html"}
 
 
 def open_page(browser, path):
@@ -324,4 +325,19 @@ def test_html_and_script_in_the_trace_show_as_text_and_run_nothing(browser, page
     assert INJECTED in text_of(browser, "#explain-text")
     assert INJECTED in text_of(browser, "#explain-details")  # "agent 0 (<the name>)"
     assert browser.execute_script("return typeof window.pwned") == "undefined"
+    assert console_errors(browser) == []
+
+
+def test_a_monster_episode_without_refusals_says_so(browser, pages):
+    open_page(browser, pages["monster"])
+    assert browser.title == "rhtn replay: MONSTER · adaptive agent, seed 1"
+    assert browser.find_element("id", "no-events").is_displayed()
+    assert browser.find_elements("css selector", "#events li") == []
+    assert text_of(browser, "#agents-points") == "hp"
+    c = state(browser, "cellPx")
+    assert pixel(browser, 4.75 * c, 1.4 * c) == hex_to_rgb(PALETTE["monster"])  # clear of labels
+    set_slider(browser, 7)  # the NPC has collected gold 0: the cell is pale, 0 coins left
+    assert state(browser, "agentCells") == {"0": [0, 0]}
+    rows = [r.text for r in browser.find_elements("css selector", "#measures tbody tr")]
+    assert "gold 5 5" in rows
     assert console_errors(browser) == []
