@@ -52,7 +52,7 @@ def test_report_has_configuration_claims_figures_and_tables(tmp_path):
     assert "configuration hash `h1`" in text and '"energy": 38' in text
     assert "## The paper's claims against the measured values" in text
     assert "| O-RESCHU | goals | Adaptive | 4-4.5 |" in text
-    assert "![oreschu goals](figures/oreschu_goals.png)" in text
+    assert "![O-RESCHU: goals achieved per episode (of 5)](figures/oreschu_goals.png)" in text
     assert "| 0.25 | 2.5 [" in text
     assert all(path.exists() for path in files.figures)
     assert len(files.figures) == 3

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from rhtn.lab.claims import CLAIMS, FAILS, HOLDS, UNTESTED, Verdict, check_claims
 from rhtn.lab.figures import FIGURES_DIR, figure_name, plot_figures
-from rhtn.lab.grid import PAPER_AGENTS
+from rhtn.lab.grid import PAPER_AGENTS, PAPER_WORLDS
 from rhtn.lab.measures import measure_label, measures_of, world_title
 from rhtn.lab.stats import Cell, summarise
 from rhtn.lab.store import ResultsStore
@@ -56,7 +56,12 @@ def load_cells(directory: str | Path) -> tuple[list[Cell], dict, dict[str, str],
         rows = store.rows()
         configs = store.world_configs()
         meta = store.meta()
-    return summarise(rows, measures_of), configs, meta, len(rows)
+    cells = summarise(rows, measures_of)
+    # The paper's worlds in the paper's order (O-RESCHU, then MONSTER), then any other.
+    rank = {world: i for i, world in enumerate(PAPER_WORLDS)}
+    cells.sort(key=lambda c: rank.get(c.world, len(rank)))
+    ordered = dict(sorted(configs.items(), key=lambda item: rank.get(item[0], len(rank))))
+    return cells, ordered, meta, len(rows)
 
 
 def draw_figures(directory: str | Path) -> list[Path]:
@@ -219,8 +224,9 @@ def write_report(directory: str | Path) -> ReportFiles:
         "",
     ]
     for path in figures:
-        name = path.stem.replace("_", " ")
-        lines.append(f"![{name}]({FIGURES_DIR}/{path.name})")
+        world, _, measure = path.stem.partition("_")
+        lines.append(f"![{world_title(world)}: {measure_label(world, measure)}]"
+                     f"({FIGURES_DIR}/{path.name})")  # fmt: skip
         lines.append("")
     lines += [
         "## Mean and 95% confidence interval per agent and p",
