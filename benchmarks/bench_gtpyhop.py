@@ -6,8 +6,18 @@ from gtpyhop-examples, unchanged) plan seeded random blocks-world instances of 1
 through rhtn.gtpyhop. Plans are asserted identical; the figure is time per planned
 action, the best of ``--repeat`` runs.
 
-Online: see :func:`online` (O-RESCHU's Adaptive agent, GTPyhop re-planning each tick
-against rhtn's online engine).
+Online: O-RESCHU episodes (rhtn.worlds.Oreschu, SPEC section 2) with the Adaptive
+agent. At every decision the same state is decided four ways, and the four decisions
+are asserted identical:
+
+- ``gtpyhop``: GTPyhop 2.0.2 re-plans the whole path from the current state with the
+  GTPyhop-style domain of ``gtpyhop_oreschu.py``, takes the first action, checks the
+  red-zone directive on the current and the projected state, steers around;
+- ``rhtn``: rhtn's online engine, the world's own :class:`rhtn.Agent` (Algorithm 1:
+  decompose up to the next action only);
+- ``rhtn.gtpyhop agent``: the same GTPyhop-style domain through rhtn.gtpyhop, with the
+  directive and repair declared on top, decided by a :class:`rhtn.gtpyhop.LookaheadAgent`;
+- ``rhtn.gtpyhop re-plan``: GTPyhop's re-planning loop again, planning with rhtn.gtpyhop.
 
     .venv/bin/python benchmarks/bench_gtpyhop.py            # everything
     .venv/bin/python benchmarks/bench_gtpyhop.py --offline  # blocks world only
@@ -17,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import importlib
 import io
 import os
@@ -31,6 +42,9 @@ os.environ.setdefault("GTPYHOP_QUIET", "true")  # GTPyhop prints a banner on imp
 
 import gtpyhop
 import rhtn.gtpyhop as rg
+from rhtn import Adaptive, Agent
+from rhtn.rebel.decision import ABANDONED, ACTED
+from rhtn.worlds import ACTIVE, Oreschu
 
 SIZES = (10, 20, 30, 40, 50, 60, 70, 80, 90, 100)
 DOMAINS = {
@@ -146,6 +160,118 @@ def offline_table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+ONLINE_DECIDERS = ("gtpyhop recursive", "gtpyhop iterative-bt", "rhtn",
+                   "rhtn.gtpyhop agent", "rhtn.gtpyhop re-plan")
+
+
+def _move(decision: Any) -> str:
+    """A decision of any of the four deciders as one word: the step, 'abandon' or 'none'."""
+    if decision is None:
+        return "none"
+    if isinstance(decision, str):
+        return decision
+    if isinstance(decision, tuple):
+        return decision[0]
+    if decision.status == ACTED:
+        return decision.action[0]
+    return "abandon" if decision.status == ABANDONED else "none"
+
+
+@functools.cache
+def load_oreschu() -> tuple[Any, Any]:
+    """``gtpyhop_oreschu`` twice: with GTPyhop, and through rhtn.gtpyhop with its directive."""
+    with contextlib.redirect_stdout(io.StringIO()):
+        gtpyhop.set_verbose_level(0)
+        rg.set_verbose_level(0)
+        theirs = importlib.import_module("gtpyhop_oreschu")
+        ours = rg.import_unchanged("gtpyhop_oreschu")
+    ours.add_rebel_parts()
+    return theirs, ours
+
+
+def online(ps: tuple[float, ...], seeds: int) -> dict[str, Any]:
+    """Play O-RESCHU episodes with the Adaptive agent; time every decision four ways."""
+    theirs, ours = load_oreschu()
+    gtpyhop.set_current_domain(theirs.the_domain)
+    rg.set_current_domain(ours.the_domain)
+    totals = dict.fromkeys(ONLINE_DECIDERS, 0.0)
+    clock = time.perf_counter
+    decisions = episodes = 0
+    for p in ps:
+        for seed in range(seeds):
+            world = Oreschu(p=p)
+            world.reset(seed)
+            episodes += 1
+            theirs.rigid.board = ours.rigid.board = world.board
+            engines = [Agent(world.domain, Adaptive(), name=i, tasks=[("reach", i, g)])
+                       for i, g in enumerate(world.state.goals)]
+            lookahead = [rg.rebel_agent([("reach", i, g)], Adaptive(), name=i,
+                                        domain=ours.the_domain)
+                         for i, g in enumerate(world.state.goals)]
+            while not world.done:
+                tick = world.tick + 1
+                for i in range(len(engines)):
+                    if world.status[i] != ACTIVE:
+                        continue
+                    their_state = theirs.state_of(world.state)
+                    our_state = ours.state_of(world.state)
+                    t0 = clock()
+                    gtpyhop.set_recursive_planning("recursive_dfs")
+                    t1 = clock()
+                    by_recursive = theirs.adaptive_decision(their_state, i)
+                    t2 = clock()
+                    gtpyhop.set_recursive_planning("iterative_dfs_backtracking")
+                    t3 = clock()
+                    by_iterative = theirs.adaptive_decision(their_state, i)
+                    t4 = clock()
+                    by_engine = engines[i].decide(world.state, tick)
+                    t5 = clock()
+                    by_agent = lookahead[i].decide(our_state, tick)
+                    t6 = clock()
+                    by_replanning = ours.adaptive_decision(our_state, i)
+                    t7 = clock()
+                    del t0
+                    for name, spent in zip(ONLINE_DECIDERS,
+                                           (t2 - t1, t4 - t3, t5 - t4, t6 - t5, t7 - t6),
+                                           strict=True):
+                        totals[name] += spent
+                    moves = {_move(d) for d in (by_recursive, by_iterative, by_engine,
+                                                by_agent, by_replanning)}
+                    assert len(moves) == 1, (p, seed, tick, i, moves)
+                    decisions += 1
+                    move = moves.pop()
+                    if move == "abandon":
+                        world.abandon(i, stopped=True)
+                    elif move == "none":
+                        world.abandon(i)
+                    else:
+                        world.act(i, move)
+                    if world.done:
+                        break
+                world.end_tick()
+    return {"episodes": episodes, "decisions": decisions,
+            "per_decision": {k: v / decisions for k, v in totals.items()}}
+
+
+def online_table(result: dict[str, Any]) -> str:
+    """Markdown: microseconds per Adaptive decision, and GTPyhop's time over each."""
+    per = result["per_decision"]
+    engine = per["rhtn"]
+    lines = [f"{result['decisions']} Adaptive decisions in {result['episodes']} O-RESCHU "
+             f"episodes, every one identical across the deciders.", "",
+             "| decider | µs per decision | GTPyhop recursive / this |",
+             "| --- | ---: | ---: |"]
+    for name in ONLINE_DECIDERS:
+        lines.append(f"| {name} | {per[name] * 1e6:.1f} | "
+                     f"{per['gtpyhop recursive'] / per[name]:.1f}x |")
+    lines.append("")
+    lines.append(f"Speed-up of rhtn's online engine per decision: "
+                 f"{per['gtpyhop recursive'] / engine:.1f}x against GTPyhop's recursive "
+                 f"strategy, {per['gtpyhop iterative-bt'] / engine:.1f}x against its iterative "
+                 f"backtracking one.")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print Markdown tables for BENCHMARKS.md."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -154,12 +280,23 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--repeat", type=int, default=5, help="runs per problem (best taken)")
     parser.add_argument("--seeds", type=int, default=3, help="instances per size")
     parser.add_argument("--sizes", type=int, nargs="*", default=list(SIZES))
+    parser.add_argument("--ps", type=float, nargs="*", default=[0.0, 0.25, 0.5],
+                        help="O-RESCHU respawn probabilities")
+    parser.add_argument("--episodes", type=int, default=10, help="O-RESCHU seeds per p")
     args = parser.parse_args(argv)
     # GTPyhop's recursive strategy recurses once per todo item: 100 blocks need more stack.
     sys.setrecursionlimit(max(sys.getrecursionlimit(), 50_000))
     if not args.online:
         rows = offline(args.repeat, tuple(args.sizes), args.seeds)
         print(offline_table(rows))
+        print()
+    if not args.offline:
+        # Best of --repeat whole runs: the decisions are the same every time.
+        runs = [online(tuple(args.ps), args.episodes) for _ in range(max(1, args.repeat // 2))]
+        best = min(runs, key=lambda r: r["per_decision"]["rhtn"])
+        best["per_decision"] = {k: min(r["per_decision"][k] for r in runs)
+                                for k in ONLINE_DECIDERS}
+        print(online_table(best))
 
 
 if __name__ == "__main__":

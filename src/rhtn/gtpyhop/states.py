@@ -26,6 +26,7 @@ from typing import Any
 
 _ATOMS = frozenset({str, int, float, bool, type(None), bytes, complex})
 """Immutable types whose values a copy may share with the original."""
+_ATOMS_OR_TUPLE = _ATOMS | {tuple}
 
 
 def copy_state(state: Any) -> Any:
@@ -56,8 +57,12 @@ def _copy(value: Any, memo: dict[int, Any]) -> Any:
     if done is not None:
         return done
     if kind is dict:
-        # One C-level pass decides whether a shallow copy is already a deep one.
-        if _ATOMS.issuperset(map(type, value.values())):
+        # One C-level pass decides whether a shallow copy is already a deep one; values
+        # that are tuples of atoms (cells, coordinates) are immutable too.
+        kinds = set(map(type, value.values()))
+        if kinds <= _ATOMS or (kinds <= _ATOMS_OR_TUPLE and all(
+            _ATOMS.issuperset(map(type, item)) for item in value.values() if type(item) is tuple
+        )):
             out: Any = value.copy()
             memo[id(value)] = out
             return out
@@ -80,6 +85,8 @@ def _copy(value: Any, memo: dict[int, Any]) -> Any:
         memo[id(value)] = out
         return out
     if kind is tuple:
+        if _ATOMS.issuperset(map(type, value)):
+            return value
         items = tuple(item if type(item) in _ATOMS else _copy(item, memo) for item in value)
         # A tuple whose items all copy to themselves is immutable: share it.
         out = value if all(a is b for a, b in zip(items, value, strict=True)) else items
