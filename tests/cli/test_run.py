@@ -1,0 +1,90 @@
+"""``rhtn run``: the measures as a table or JSON, the trace, the ASCII grid, bad arguments."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from rhtn import run_episode
+from rhtn.cli import main
+
+
+def test_the_measures_print_as_a_small_table(capsys):
+    assert main(["run", "oreschu", "--agent", "adaptive", "--p", "0.2", "--seed", "7"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    expected = run_episode("oreschu", "adaptive", 0.2, 7)
+    assert out[0] == "oreschu, adaptive agent, p 0.2, seed 7"
+    assert [line.split()[0] for line in out[1:]] == ["ticks", "goals", "discrepancies",
+                                                     "penalty"]
+    assert out[2].split()[1:] == [str(expected["goals"]), "of", "5"]
+
+
+def test_json_prints_the_run_episode_object(capsys):
+    assert main(["run", "monster", "--agent", "compliant", "--seed", "3", "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed == run_episode("monster", "compliant", 0.0, 3)
+
+
+def test_trace_writes_the_jsonl_trace_ending_with_the_measures(tmp_path, capsys):
+    path = tmp_path / "t.jsonl"
+    assert main(["run", "oreschu", "--seed", "2", "--p", "0.1", "--json",
+                 "--trace", str(path)]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    lines = [json.loads(line) for line in path.read_text().splitlines()]
+    assert lines[0]["type"] == "episode" and lines[-1] == {"type": "measures", **printed}
+
+
+def test_set_changes_a_world_setting(capsys):
+    assert main(["run", "oreschu", "--agent", "compliant", "--json", "--set", "energy=2",
+                 "--set", "agents=1", "--set", "destinations=1"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed == run_episode("oreschu", "compliant", energy=2, agents=1, destinations=1)
+
+
+def test_ascii_draws_the_grid_after_every_tick(capsys):
+    assert main(["run", "monster", "--ascii", "--seed", "2", "--json"]) == 0
+    out = capsys.readouterr().out
+    blocks = out.strip().split("\n\n")
+    result = json.loads(blocks[-1].splitlines()[-1])
+    assert blocks[0].startswith("legend: ")
+    frames = blocks[1:-1]
+    assert len(frames) == result["ticks"] + 1
+    for tick, frame in enumerate(frames):
+        lines = frame.splitlines()
+        assert all(len(row.split()) == 20 for row in lines[:20])
+        assert lines[20].startswith(f"tick {tick}  goals ")
+    first = "".join(frames[0].splitlines()[:20])
+    assert "0" in first and "M" in first
+
+
+def test_replay_writes_the_page(tmp_path, capsys):
+    pytest.importorskip("rhtn.viz.replay")
+    path = tmp_path / "episode.html"
+    assert main(["run", "oreschu", "--seed", "1", "--replay", str(path)]) == 0
+    assert path.read_text(encoding="utf-8").lstrip().lower().startswith("<!doctype html")
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["run", "mars"], "invalid choice: 'mars'"),
+        (["run", "oreschu", "--agent", "brave"], "invalid choice: 'brave'"),
+        (["run", "oreschu", "--p", "1.5"], "p must be a probability from 0 to 1, not 1.5"),
+        (["run", "oreschu", "--p", "-0.1"], "p must be a probability from 0 to 1"),
+        (["run", "oreschu", "--seed", "-1"], "the seed must be a non-negative integer, not -1"),
+        (["run", "oreschu", "--set", "zone=3"], "unknown oreschu setting 'zone'"),
+        (["run", "oreschu", "--set", "energy=lots"], "energy takes an integer, not 'lots'"),
+        (["run", "oreschu", "--set", "p=0.3"], "give the respawn probability with --p"),
+        (["run", "oreschu", "--set", "zones=60"], "cannot fit on a 20 x 20 grid (at most 49"),
+        (["run", "oreschu", "--trace", "/no/such/dir/t.jsonl"], "cannot write the trace"),
+    ],
+)
+def test_bad_arguments_exit_2_with_one_line(argv, message):
+    proc = subprocess.run([sys.executable, "-m", "rhtn", *argv], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    assert proc.stderr.count("\n") == 1 and message in proc.stderr
+    assert "Traceback" not in proc.stderr

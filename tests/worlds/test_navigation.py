@@ -1,0 +1,79 @@
+"""The shared HTN domain: reach with navigate_distant and navigate_close, and the repair."""
+
+from __future__ import annotations
+
+from rhtn import find_plan
+from rhtn.worlds import from_ascii
+from rhtn.worlds.navigation import (
+    format_navigation_task,
+    navigate_close,
+    navigate_distant,
+    safe_steps,
+)
+
+OPEN = """
+.  .  .  .
+.  S0 .  .
+.  .  .  .
+a  .  .  b
+"""
+
+
+def test_navigate_distant_steps_vertically_first_then_reaches_again():
+    world = from_ascii("oreschu", OPEN, goals={0: "b"})
+    assert navigate_distant(world.state, 0, 1) == [("down", 0), ("reach", 0, 1)]
+    assert navigate_close(world.state, 0, 1) is None
+
+
+def test_navigate_close_is_the_one_step_onto_an_adjacent_goal():
+    world = from_ascii("oreschu", OPEN)
+    near = world.state.moved(0, (0, 2))
+    assert navigate_close(near, 0, 0) == [("down", 0)]
+    assert navigate_distant(near, 0, 0) is None
+
+
+def test_the_offline_plan_is_a_shortest_path_vertical_first():
+    world = from_ascii("oreschu", OPEN, goals={0: "b"})
+    plan = find_plan(world.domain, world.state, [("reach", 0, 1)])
+    assert plan == [("down", 0), ("down", 0), ("right", 0), ("right", 0)]
+
+
+def test_moves_off_the_grid_are_not_applicable():
+    world = from_ascii("oreschu", OPEN)
+    corner = world.state.moved(0, (0, 0))
+    assert world.domain.apply(corner, ("up", 0)) is None
+    assert world.domain.apply(corner, ("left", 0)) is None
+    assert world.domain.apply(corner, ("right", 0)).cells == ((1, 0),)
+
+
+def test_goals_are_shown_by_colour_name():
+    assert format_navigation_task(("reach", 3, 0)) == "reach(3, pink)"
+    assert format_navigation_task(("reach", 3, 5)) == "reach(3, yellow)"
+    assert format_navigation_task(("down", 3)) == "down(3)"
+
+
+def test_safe_steps_are_the_on_grid_moves_that_violate_no_directive():
+    picture = """
+    S0 #  #
+    .  #  #
+    a  .  .
+    """
+    world = from_ascii("oreschu", picture)
+    assert [task for task, _ in safe_steps(world.domain, world.state, 0)] == [("down", 0)]
+
+
+def test_a_repair_after_navigate_close_keeps_heading_for_the_goal():
+    # a is adjacent but under the zone: the detour is followed by reach again.
+    picture = """
+    S0 #a #
+    .  #  #
+    b  .  .
+    """
+    world = from_ascii("oreschu", picture)
+    from rhtn import Adaptive, Agent
+
+    agent = Agent(world.domain, Adaptive(), name=0, tasks=[("reach", 0, 0)])
+    decision = agent.decide(world.state, tick=1)
+    assert decision.action == ("down", 0)
+    assert decision.events[0].note == "2 steps from pink, the only safe move"
+    assert agent.tasks == [("reach", 0, 0)]

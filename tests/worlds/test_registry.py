@@ -1,0 +1,32 @@
+"""The worlds by name."""
+
+from __future__ import annotations
+
+import pytest
+
+from rhtn.errors import ConfigError
+from rhtn.worlds import WORLDS, Monster, MonsterConfig, Oreschu, OreschuConfig, world_named
+
+
+def test_both_worlds_are_registered_read_only():
+    assert list(WORLDS) == ["oreschu", "monster"]
+    assert WORLDS["oreschu"].simulator is Oreschu and WORLDS["oreschu"].config is OreschuConfig
+    assert WORLDS["monster"].simulator is Monster and WORLDS["monster"].config is MonsterConfig
+    assert WORLDS["monster"].measures == ("goals", "discrepancies", "gold", "deaths")
+    with pytest.raises(TypeError):
+        WORLDS["mars"] = WORLDS["oreschu"]  # type: ignore[index]
+
+
+def test_each_world_builds_its_own_domain_with_one_directive():
+    for info in WORLDS.values():
+        first, second = info.domain(), info.domain()
+        assert first is not second
+        assert [d.name for d in first.directives] == [
+            "red_zone" if info.name == "oreschu" else "monster"]
+        assert [m.name for m in first.methods_for("reach")] == [
+            "navigate_distant", "navigate_close"]
+
+
+def test_an_unknown_world_is_refused_by_name():
+    with pytest.raises(ConfigError, match="unknown world 'mars'; choose one of oreschu, monster"):
+        world_named("mars")
