@@ -150,8 +150,10 @@ class Oreschu(GridWorld):
         if goal is not None and cell == board.goal_cells[goal]:
             self.status[agent] = REACHED
             self.reached += 1
+            self._update_done()
         elif energy <= 0:
             self.status[agent] = STOPPED
+            self._update_done()
 
     def abandon(self, agent: int, *, stopped: bool = False) -> None:
         """``agent`` gives up its destination and stays where it is; no new one comes.
@@ -162,6 +164,7 @@ class Oreschu(GridWorld):
         self._check_agent(agent)
         if self.status[agent] == ACTIVE:
             self.status[agent] = STOPPED if stopped else ABANDONED
+            self._update_done()
 
     def measures(self) -> dict[str, int]:
         """Goals achieved, D-discrepancies and penalty points so far."""
