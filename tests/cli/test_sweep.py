@@ -7,6 +7,8 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 from rhtn.cli import main
 from rhtn.lab.store import RESULTS_FILE, ResultsStore
 
@@ -64,12 +66,33 @@ def test_a_corrupt_results_file_is_refused_and_kept(tmp_path, capsys):
     assert (tmp_path / RESULTS_FILE).read_bytes() == garbage
 
 
-def test_a_sweep_killed_mid_run_resumes_to_the_same_complete_results(tmp_path):
+def _children(pid):
+    """The pids of ``pid``'s child processes (Linux /proc)."""
+    try:
+        with open(f"/proc/{pid}/task/{pid}/children") as handle:
+            text = handle.read()
+    except OSError:
+        return []
+    return [int(c) for c in text.split()]
+
+
+def _alive(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as handle:
+            return handle.read().split(") ")[1][0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.parametrize("backend", ["serial", "process"])
+def test_a_sweep_killed_mid_run_resumes_to_the_same_complete_results(tmp_path, backend):
     grid = ["--world", "oreschu", "--p", "0:0.5:0.05", "--episodes", "40"]
-    command = [sys.executable, "-m", "rhtn", "sweep", *grid, "--backend", "serial", "--chunk", "10"]
+    command = [sys.executable, "-m", "rhtn", "sweep", *grid, "--chunk", "10"]
+    run = [*command, "--backend", backend, "--workers", "2"]
     total = 3 * 11 * 40
     killed = tmp_path / "killed"
-    child = subprocess.Popen([*command, "--out", str(killed)], stdout=subprocess.DEVNULL)
+    child = subprocess.Popen([*run, "--out", str(killed)], stdout=subprocess.DEVNULL)
+    workers = []
     try:
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:  # wait for the first committed batches
@@ -80,6 +103,7 @@ def test_a_sweep_killed_mid_run_resumes_to_the_same_complete_results(tmp_path):
                 except Exception:  # the file is being created
                     pass
             time.sleep(0.01)
+        workers = _children(child.pid)
         os.kill(child.pid, signal.SIGKILL)
     finally:
         child.wait()
@@ -87,10 +111,18 @@ def test_a_sweep_killed_mid_run_resumes_to_the_same_complete_results(tmp_path):
     stored = _count(killed)  # opening runs SQLite's integrity check
     assert 30 <= stored < total, "the kill should land mid-run"
     assert stored % 10 == 0  # whole batches only
+    if backend == "process" and sys.platform.startswith("linux"):
+        assert len(workers) == 2
+        deadline = time.monotonic() + 10
+        while any(_alive(w) for w in workers) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not any(_alive(w) for w in workers), "pool workers outlived their sweep"
 
-    subprocess.run([*command, "--out", str(killed)], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([*run, "--out", str(killed)], check=True, stdout=subprocess.DEVNULL)
     subprocess.run(
-        [*command, "--out", str(tmp_path / "clean")], check=True, stdout=subprocess.DEVNULL
+        [*command, "--backend", "serial", "--out", str(tmp_path / "clean")],
+        check=True,
+        stdout=subprocess.DEVNULL,
     )
     db = sqlite3.connect(killed / RESULTS_FILE)
     keys = db.execute("SELECT COUNT(DISTINCT world || agent || p || episode) FROM episodes")

@@ -52,6 +52,40 @@ def run_chunk(
     return rows
 
 
+def _die_with_parent(parent: int) -> None:
+    """Pool worker initializer: end this worker when the sweep's process dies.
+
+    A parent killed with SIGKILL cannot shut its pool down, and the workers, blocked on
+    the task queue, would wait forever. On Linux the kernel sends this worker SIGTERM
+    when its parent dies (``PR_SET_PDEATHSIG``); elsewhere a daemon thread watches the
+    parent's pid.
+    """
+    import os
+    import signal
+
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            pr_set_pdeathsig = 1
+            if libc.prctl(pr_set_pdeathsig, int(signal.SIGTERM), 0, 0, 0) == 0:
+                if os.getppid() != parent:  # it died before the call: nobody will signal
+                    os._exit(1)
+                return
+        except (OSError, AttributeError):
+            pass  # no prctl in this libc: watch instead
+    import threading
+    import time
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="rhtn-parent-watch", daemon=True).start()
+
+
 def chunk_size(episodes: int, workers: int, limit: int | None = None) -> int:
     """Episodes per chunk: about four chunks per worker, at most ``limit`` (default
     :data:`MAX_CHUNK`), at least one."""
@@ -118,7 +152,14 @@ def _run_process_pool(
     method = "fork" if sys.platform.startswith("linux") else "spawn"
     context = multiprocessing.get_context(method)
     pending_chunks = iter(chunks)
-    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+    import os
+
+    with cf.ProcessPoolExecutor(
+        max_workers=workers,
+        mp_context=context,
+        initializer=_die_with_parent,
+        initargs=(os.getpid(),),
+    ) as pool:
         in_flight: set[cf.Future[list[dict[str, Any]]]] = set()
         try:
             while True:
