@@ -83,16 +83,17 @@ def direct_episode(world: str, agent: str, p: float = 0.0, seed: int = 0, **conf
     }
 
 
-def _time(fn: Any, world: str, agent: str, episodes: int) -> float:
-    """Episodes per second of ``fn`` over the paper's 11 probabilities."""
+def _time(fn: Any, world: str, agent: str, episodes: int, repeat: int) -> float:
+    """Episodes per second of ``fn`` over the paper's 11 probabilities, best of ``repeat``."""
     probabilities = [round(0.05 * k, 2) for k in range(11)]
-    started = time.perf_counter()
-    count = 0
-    for p in probabilities:
-        for seed in range(episodes):
-            fn(world, agent, p, seed)
-            count += 1
-    return count / (time.perf_counter() - started)
+    best = 0.0
+    for _ in range(repeat):
+        started = time.perf_counter()
+        for p in probabilities:
+            for seed in range(episodes):
+                fn(world, agent, p, seed)
+        best = max(best, len(probabilities) * episodes / (time.perf_counter() - started))
+    return best
 
 
 def main() -> None:
@@ -101,15 +102,19 @@ def main() -> None:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100, help="episodes per p")
+    parser.add_argument("--repeat", type=int, default=3, help="best of this many runs")
     args = parser.parse_args()
     print("| world | agent | run_episode, episodes/s | direct loop, episodes/s | ratio |")
     print("| --- | --- | --- | --- | --- |")
+    total = 0.0
     for world in ("oreschu", "monster"):
         for agent in AGENTS:
-            planned = _time(run_episode, world, agent, args.episodes)
-            direct = _time(direct_episode, world, agent, args.episodes)
+            planned = _time(run_episode, world, agent, args.episodes, args.repeat)
+            direct = _time(direct_episode, world, agent, args.episodes, args.repeat)
+            total += 11 * 100 / planned
             print(f"| {world} | {agent} | {planned:,.0f} | {direct:,.0f} | "
                   f"{direct / planned:.2f} |")
+    print(f"\nThe paper's 6,600 episodes through run_episode, serially: {total:.1f} s")
 
 
 if __name__ == "__main__":
