@@ -104,6 +104,10 @@ class WorldDriver:
     def reset(self, seed: int) -> None:
         """Start the episode with this seed: the map ``rhtn run --seed`` plays with it."""
         self.world.reset(seed)
+        self.begin()
+
+    def begin(self) -> None:
+        """Take the world as it stands (reset, or set up on a drawn map) as the episode's start."""
         self._episode = self.world.episode_record("env")
         self.paths = {i: [list(cell)] for i, cell in enumerate(self.world.state.cells)}
 
