@@ -87,14 +87,28 @@ def instance(api: Any, n: int, seed: int) -> tuple[Any, Any]:
     return state, goal
 
 
-def best_time(fn: Callable[[], Any], repeat: int) -> tuple[float, Any]:
-    """The fastest of ``repeat`` runs of ``fn`` (seconds) and its last result."""
-    times, result = [], None
+def best_times(runs: dict[str, Callable[[], Any]], repeat: int) -> dict[str, tuple[float, Any]]:
+    """The fastest of ``repeat`` runs of each function (seconds) and its last result.
+
+    The functions take turns, so that load from other work on the machine falls on all
+    of them alike.
+    """
+    best = dict.fromkeys(runs, float("inf"))
+    results: dict[str, Any] = {}
     for _ in range(repeat):
-        started = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - started)
-    return min(times), result
+        for name, fn in runs.items():
+            started = time.perf_counter()
+            results[name] = fn()
+            best[name] = min(best[name], time.perf_counter() - started)
+    return {name: (best[name], results[name]) for name in runs}
+
+
+def _with_strategy(strategy: str, fn: Callable[[], Any]) -> Callable[[], Any]:
+    def run() -> Any:
+        gtpyhop.set_recursive_planning(strategy)
+        return fn()
+
+    return run
 
 
 def load(example: str) -> tuple[Any, Any]:
@@ -118,18 +132,19 @@ def offline(repeat: int, sizes: tuple[int, ...], seeds: int) -> list[dict[str, A
                 their_state, their_goal = instance(gtpyhop, n, seed)
                 our_state, our_goal = instance(rg, n, seed)
                 our_todo, their_todo = todo(our_goal), todo(their_goal)
-                ours_t, our_plan = best_time(
-                    lambda s=our_state, t=our_todo, d=our_domain: rg.find_plan(s, t, domain=d),
-                    repeat)
-                row = {"domain": example, "blocks": n, "seed": seed, "actions": len(our_plan),
-                       "rhtn": ours_t / len(our_plan)}
                 gtpyhop.set_current_domain(their_domain)
+                runs: dict[str, Callable[[], Any]] = {
+                    "rhtn": lambda s=our_state, t=our_todo, d=our_domain: rg.find_plan(
+                        s, t, domain=d)}
                 for strategy in STRATEGIES:
-                    gtpyhop.set_recursive_planning(strategy)
-                    theirs_t, their_plan = best_time(
-                        lambda s=their_state, t=their_todo: gtpyhop.find_plan(s, t), repeat)
-                    assert their_plan == our_plan, (example, n, seed, strategy)
-                    row[strategy] = theirs_t / len(our_plan)
+                    runs[strategy] = _with_strategy(
+                        strategy, lambda s=their_state, t=their_todo: gtpyhop.find_plan(s, t))
+                timed = best_times(runs, repeat)
+                our_plan = timed["rhtn"][1]
+                row = {"domain": example, "blocks": n, "seed": seed, "actions": len(our_plan)}
+                for name, (seconds, plan) in timed.items():
+                    assert plan == our_plan, (example, n, seed, name)
+                    row[name] = seconds / len(our_plan)
                 rows.append(row)
     return rows
 
@@ -152,11 +167,14 @@ def offline_table(rows: list[dict[str, Any]]) -> str:
             acts = statistics.fmean(r["actions"] for r in group)
             lines.append(f"| {example} | {n} | {acts:.0f} | {rec * 1e6:.1f} | {itb * 1e6:.1f} | "
                          f"{ours * 1e6:.1f} | {rec / ours:.1f}x | {itb / ours:.1f}x |")
-    speedups = [r["recursive_dfs"] / r["rhtn"] for r in rows]
     lines.append("")
-    lines.append(f"Speed-up per planned action against GTPyhop's recursive strategy over all "
-                 f"{len(rows)} problems: min {min(speedups):.1f}x, median "
-                 f"{statistics.median(speedups):.1f}x, max {max(speedups):.1f}x.")
+    for label, key in (("recursive strategy", lambda r: r["recursive_dfs"]),
+                       ("faster backtracking strategy, problem by problem",
+                        lambda r: min(r["recursive_dfs"], r["iterative_dfs_backtracking"]))):
+        speedups = [key(r) / r["rhtn"] for r in rows]
+        lines.append(f"Speed-up per planned action against GTPyhop's {label}, over all "
+                     f"{len(rows)} problems: min {min(speedups):.1f}x, median "
+                     f"{statistics.median(speedups):.1f}x, max {max(speedups):.1f}x.")
     return "\n".join(lines)
 
 
