@@ -59,6 +59,14 @@ def test_a_guard_is_active_only_inside_its_block_even_when_it_fails():
     assert world.state.cells == ((0, 1), (0, 1))
 
 
+def test_a_second_guard_inside_the_first_is_refused():
+    driver = WorldDriver(from_ascii("oreschu", TWO_UAVS))
+    with driver.guarded(lambda world, agent, move: Order(move)), pytest.raises(
+        RuntimeError, match="already guarded"
+    ), driver.guarded(lambda world, agent, move: Order("stay")):
+        pass
+
+
 def test_a_turn_reports_what_its_move_changed_in_the_measures():
     world = from_ascii("oreschu", TWO_UAVS)
     driver = WorldDriver(world)

@@ -141,6 +141,14 @@ def test_a_shield_accepts_a_policy_object():
     assert isinstance(env.check.policy, Nonadaptive)
 
 
+def test_a_shield_around_a_shield_is_refused():
+    shielded = gymnasium.wrappers.RecordEpisodeStatistics(DirectiveShield(MonsterEnv()))
+    with pytest.raises(ConfigError, match="already inside a DirectiveShield"):
+        DirectiveShield(shielded, "nonadaptive")
+    with pytest.raises(ConfigError, match="already inside a DirectiveShield"):
+        DirectiveShield(DirectiveShield(oreschu_env()))
+
+
 def test_a_shield_needs_an_rhtn_environment():
     class Plain(gymnasium.Env):
         observation_space = gymnasium.spaces.Discrete(2)

@@ -98,7 +98,7 @@ class WorldDriver:
     def __init__(self, world: GridWorld) -> None:
         self.world = world
         self.paths: dict[int, list[list[int]]] = {}
-        self._guards: list[Guard] = []
+        self._guard: Guard | None = None
         self._episode: dict[str, Any] | None = None
 
     def reset(self, seed: int) -> None:
@@ -113,12 +113,21 @@ class WorldDriver:
 
     @contextmanager
     def guarded(self, guard: Guard) -> Iterator[None]:
-        """Let ``guard`` decide every agent's turn of the ticks played inside this block."""
-        self._guards.append(guard)
+        """Let ``guard`` decide every agent's turn of the ticks played inside this block.
+
+        One guard at a time: a second one inside the block (a shield around a shield of
+        the same env) raises RuntimeError rather than silently overruling the first.
+        """
+        if self._guard is not None:
+            raise RuntimeError(
+                "this environment's moves are already guarded (one DirectiveShield per "
+                "environment)"
+            )
+        self._guard = guard
         try:
             yield
         finally:
-            self._guards.remove(guard)
+            self._guard = None
 
     def play_tick(self, moves: Sequence[str]) -> list[Turn]:
         """One tick: ``moves[i]`` proposed to agent ``i``; returns the turns of the active agents.
@@ -137,7 +146,7 @@ class WorldDriver:
         for move in moves:
             if move not in MOVES:
                 raise unknown_move(move)
-        guard = self._guards[-1] if self._guards else None
+        guard = self._guard
         turns: list[Turn] = []
         status = world.status
         for agent, move in enumerate(moves):

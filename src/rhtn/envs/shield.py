@@ -209,6 +209,16 @@ class DirectiveCheck:
 
 
 def _driver_of(env: Any) -> WorldDriver:
+    """The driver of the rhtn env under ``env``'s wrappers; refuses a second shield on it."""
+    layer = env
+    while layer is not None:
+        if isinstance(layer, DirectiveShield | ParallelDirectiveShield):
+            raise ConfigError(
+                "this environment is already inside a DirectiveShield; one shield per "
+                "environment checks every move already"
+            )
+        inner = layer.__dict__.get("env") if hasattr(layer, "__dict__") else None
+        layer = inner if inner is not layer else None
     driver = getattr(env.unwrapped, "driver", None)
     if not isinstance(driver, WorldDriver):
         raise TypeError(
