@@ -8,9 +8,16 @@ import pytest
 
 from rhtn.envs import DirectiveShield, MonsterEnv, ParallelDirectiveShield, oreschu_env
 from rhtn.envs.driver import Order, WorldDriver
-from rhtn.envs.shield import ABANDONED_GOAL, REPAIRED, STOPPED, DirectiveCheck, shield_domain
+from rhtn.envs.shield import (
+    ABANDONED_GOAL,
+    REPAIRED,
+    STOPPED,
+    WENT_AHEAD,
+    DirectiveCheck,
+    shield_domain,
+)
 from rhtn.errors import ConfigError
-from rhtn.rebel import Nonadaptive
+from rhtn.rebel import Nonadaptive, Policy
 from rhtn.worlds import run_episode
 from rhtn.worlds.ascii import from_ascii
 from rhtn.worlds.grid import MOVES, step_towards
@@ -127,6 +134,21 @@ def test_shield_domain_shares_the_worlds_directives_and_repairs_and_adds_stay():
     assert domain.repair_effect_fn is world.domain.repair_effect_fn
     assert domain.apply(world.state, ("stay", 0)) is world.state
     assert "stay" not in world.domain.actions
+
+
+def test_a_policy_that_keeps_the_move_is_recorded_as_going_ahead():
+    class Stubborn(Policy):
+        name = "stubborn"
+
+        def respond(self, domain, discrepancy, state, tasks):
+            return list(tasks)  # the same task list: RepairTasksIfNeeded lets a0 through
+
+    world = from_ascii("oreschu", ABOVE_THE_ZONE)
+    check = DirectiveCheck(Stubborn())
+    assert check(world, 0, "down") == Order("down")
+    (intervention,) = check.interventions
+    assert (intervention.response, intervention.executed) == (WENT_AHEAD, "down")
+    assert "its repair kept the plan, so it went ahead" in intervention.sentence
 
 
 def test_a_compliant_shield_is_refused():

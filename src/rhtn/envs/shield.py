@@ -49,18 +49,21 @@ ABANDONED_GOAL = "abandoned"
 """An intervention in which the agent abandoned its goal instead of moving."""
 STOPPED = "stopped"
 """An intervention in which the agent, with no safe move at all, stopped for good."""
+WENT_AHEAD = "unchanged"
+"""A D-discrepancy the policy answered by keeping the move (a Policy of one's own may)."""
 
 
 @dataclass(frozen=True, slots=True)
 class Intervention:
-    """One time the shield did not let a proposed move through unchanged.
+    """One D-discrepancy the shield met in a proposed move, and what came of it.
 
     Attributes:
         agent: the world's id of the agent.
         tick: the tick the move was proposed for (1 for the first step).
         proposed: the proposed move (one of :data:`~rhtn.worlds.grid.MOVES`).
         executed: the move executed instead, or None when the agent abandoned or stopped.
-        response: :data:`REPAIRED`, :data:`ABANDONED_GOAL` or :data:`STOPPED`.
+        response: :data:`REPAIRED`, :data:`ABANDONED_GOAL`, :data:`STOPPED`, or
+            :data:`WENT_AHEAD` when the policy kept the move despite the D-discrepancy.
         decision: the R-HTN decision behind it, with its D-discrepancy events.
         sentence: the decision as a sentence.
     """
@@ -185,7 +188,8 @@ class DirectiveCheck:
         if decision.status == ACTED:
             executed = decision.action[0]  # type: ignore[index]
             order = Order(executed)
-            response = REPAIRED
+            # A policy of one's own may answer a D-discrepancy by keeping the move.
+            response = REPAIRED if executed != task[0] else WENT_AHEAD
         elif decision.status == ABANDONED:
             stopped = decision.events[-1].note == BOXED_IN
             order = Order(abandon=True, stopped=stopped)
