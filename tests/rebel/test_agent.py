@@ -271,3 +271,8 @@ def test_lookahead_2_does_not_see_three_actions_ahead():
 def test_lookahead_must_be_a_positive_whole_number():
     with pytest.raises(rhtn.ConfigError, match="lookahead must be a whole number >= 1"):
         rhtn.Agent(make_domain(), rhtn.Compliant(), lookahead=0)
+
+
+def test_a_repaired_decision_names_the_task_it_began_with():
+    agent, state = agent3(rhtn.Adaptive())
+    assert agent.decide(state).task == ("reach", 3, (0, 3))

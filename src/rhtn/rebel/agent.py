@@ -125,10 +125,11 @@ class Agent:
         self._serial += 1
         events: list[DirectiveEvent] = []
         heeds = self.policy.heeds_directives and bool(self.domain.directives)
+        # The task the agent was working on when the decision began, whatever repairs do.
+        task = self._cells[0] if self._cells is not None else None
         for _ in range(self.max_repairs + 1):
             if self._cells is None:
-                return Decision(self.name, IDLE, None, (), tuple(events), tick)
-            task = self._cells[0]
+                return Decision(self.name, IDLE, None, (), tuple(events), tick, task)
             found = seek_first_action(
                 self.domain, state, self._cells, serial=self._serial,
                 max_expansions=self.max_expansions,
