@@ -35,6 +35,7 @@ from rhtn.errors import DomainError
 from rhtn.gtpyhop.goals import (
     check_multigoal,
     check_unigoal,
+    missing_variable,
     multigoal_holds,
     unigoal_satisfied,
 )
@@ -188,12 +189,7 @@ def _task_method(fn: Callable[..., Any], task: str) -> Callable[..., Any]:
         subtasks = fn(state, *args)
         if subtasks is None or subtasks is False:
             return None
-        if type(subtasks) is list:
-            for item in subtasks:
-                if type(item) is not tuple:
-                    return to_tasks(subtasks, _returned(fn, task))
-            return subtasks
-        return _unusual(subtasks, fn, task)
+        return _normalised(subtasks, fn, task)
 
     refine.__name__ = getattr(fn, "__name__", "method")
     return refine
@@ -201,7 +197,11 @@ def _task_method(fn: Callable[..., Any], task: str) -> Callable[..., Any]:
 
 def _already_achieved(var: str) -> Callable[..., Any]:
     def already_achieved(state: Any, arg: Any, value: Any) -> list[Task] | None:
-        return [] if unigoal_satisfied(state, var, arg, value) else None
+        try:  # unigoal_satisfied, inline: every unigoal starts here
+            holds = state.__dict__[var].get(arg) == value
+        except (KeyError, AttributeError):
+            raise missing_variable(state, var, arg, value) from None
+        return [] if holds else None
 
     return already_achieved
 
@@ -212,15 +212,15 @@ def _unigoal_method(fn: Callable[..., Any], var: str, verify: bool) -> Callable[
     def refine(state: Any, arg: Any, value: Any) -> list[Task] | None:
         # A goal that holds is handled by already_achieved alone; the methods are for
         # goals that do not (on backtracking they must not offer alternatives either).
-        if unigoal_satisfied(state, var, arg, value):
+        # already_achieved ran first on this very state, so the variable exists.
+        if state.__dict__[var].get(arg) == value:
             return None
         subgoals = fn(state, arg, value)
         if subgoals is None or subgoals is False:
             return None
-        if type(subgoals) is not list or not all(type(g) is tuple for g in subgoals):
-            subgoals = _unusual(subgoals, fn, var)
-            if subgoals is None:
-                return None
+        subgoals = _normalised(subgoals, fn, var)
+        if subgoals is None:
+            return None
         if verify:
             return [*subgoals, (VERIFY_GOAL, method_name, var, arg, value)]
         return subgoals
@@ -236,7 +236,7 @@ def _multigoal_method(fn: Callable[..., Any], verify: bool) -> Callable[..., Any
         subgoals = fn(state, multigoal)
         if subgoals is None or subgoals is False:
             return None
-        subgoals = _unusual(subgoals, fn, "a multigoal")
+        subgoals = _normalised(subgoals, fn, "a multigoal")
         if subgoals is None:
             return None
         if verify:
@@ -245,6 +245,19 @@ def _multigoal_method(fn: Callable[..., Any], verify: bool) -> Callable[..., Any
 
     refine.__name__ = method_name
     return refine
+
+
+def _normalised(result: Any, fn: Callable[..., Any], task: str) -> list[Task] | None:
+    """A method's result (not None/False) as a list of rhtn tasks, or None if it does not apply.
+
+    The usual result, a list of tuples, is returned as it is (never mutated).
+    """
+    if type(result) is list:
+        for item in result:
+            if type(item) is not tuple:
+                return to_tasks(result, _returned(fn, task))
+        return result
+    return _unusual(result, fn, task)
 
 
 def _unusual(result: Any, fn: Callable[..., Any], task: str) -> list[Task] | None:

@@ -25,7 +25,7 @@ def unigoal_satisfied(state: Any, var: str, arg: Any, value: Any) -> bool:
     try:
         return state.__dict__[var].get(arg) == value
     except (KeyError, AttributeError):
-        raise _missing_variable(state, var, arg, value) from None
+        raise missing_variable(state, var, arg, value) from None
 
 
 def multigoal_holds(state: Any, multigoal: Any) -> bool:
@@ -54,7 +54,7 @@ def goals_not_achieved(state: Any, multigoal: Any) -> dict[str, dict[Any, Any]]:
         bindings = variables.get(var)
         if bindings is None or not hasattr(bindings, "get"):
             arg, value = next(iter(wanted.items()), (None, None))
-            raise _missing_variable(state, var, arg, value)
+            raise missing_variable(state, var, arg, value)
         get = bindings.get
         false = {arg: value for arg, value in wanted.items() if get(arg) != value}
         if false:
@@ -68,7 +68,8 @@ def _only(multigoal: Any, var: str) -> Any:
     return part
 
 
-def _missing_variable(state: Any, var: str, arg: Any, value: Any) -> RhtnError:
+def missing_variable(state: Any, var: str, arg: Any, value: Any) -> RhtnError:
+    """The error for a goal on a state variable that ``state`` lacks or that is no dict."""
     bindings = vars(state).get(var)
     what = "does not exist" if bindings is None else f"is a {type(bindings).__name__}"
     return RhtnError(
