@@ -129,6 +129,14 @@ def test_move_of_refuses_anything_else(action):
         move_of(action)
 
 
+def test_no_tick_is_played_after_the_episode_is_over():
+    world = from_ascii("oreschu", TWO_UAVS, max_ticks=1)
+    driver = WorldDriver(world)
+    driver.play_tick(["stay", "stay"])
+    with pytest.raises(RuntimeError, match="the episode is over"):
+        driver.play_tick(["stay", "stay"])
+
+
 def test_episode_record_needs_a_reset():
     driver = WorldDriver(from_ascii("oreschu", TWO_UAVS))
     with pytest.raises(RuntimeError, match="not been reset"):

@@ -161,6 +161,12 @@ def test_every_agent_still_flying_at_the_tick_cap_is_truncated():
         env.step({})
 
 
+def test_with_a_tick_cap_of_zero_no_agent_is_live_after_reset():
+    env = oreschu_env(max_ticks=0)
+    obs, infos = env.reset(seed=0)
+    assert env.agents == [] and obs == {} and infos == {}
+
+
 def test_a_missing_action_or_an_unknown_agent_is_refused():
     env = oreschu_env()
     env.reset(seed=0)

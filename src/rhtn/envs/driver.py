@@ -138,6 +138,8 @@ class WorldDriver:
         hazards respawn and the tick count advances.
         """
         world = self.world
+        if world.done:
+            raise RuntimeError(f"{world.name}: the episode is over; reset the world first")
         if len(moves) != len(world.status):
             raise ValueError(
                 f"{world.name}: a tick needs one move for each of the {len(world.status)} "

@@ -118,7 +118,9 @@ class OreschuEnv(ParallelEnv):
                 self._np_random, _ = seeding.np_random()
             world_seed = int(self._np_random.integers(SEED_BOUND))
         self.driver.reset(world_seed)
-        self.agents = [self.possible_agents[i] for i in self.world.active_agents()]
+        # With max_ticks=0 the episode is over before it starts: nobody is live.
+        active = [] if self.world.done else self.world.active_agents()
+        self.agents = [self.possible_agents[i] for i in active]
         obs = self._observe(self.agents)
         infos = {name: self._info(name) for name in self.agents}
         return obs, infos
