@@ -46,18 +46,22 @@ def _move(state, agent, dx, dy):
 
 
 def up(state, agent):
+    """Move one cell up (y - 1)."""
     return _move(state, agent, 0, -1)
 
 
 def down(state, agent):
+    """Move one cell down (y + 1)."""
     return _move(state, agent, 0, 1)
 
 
 def left(state, agent):
+    """Move one cell left (x - 1)."""
     return _move(state, agent, -1, 0)
 
 
 def right(state, agent):
+    """Move one cell right (x + 1)."""
     return _move(state, agent, 1, 0)
 
 
@@ -65,6 +69,7 @@ gtpyhop.declare_actions(up, down, left, right)
 
 
 def navigate_distant(state, agent, goal):
+    """The goal 2 or more cells away: one step closer, then reach it."""
     cell, target = state.loc[agent], rigid.board.goal_cells[goal]
     if manhattan(cell, target) >= 2:
         return [(step_towards(cell, target), agent), ("reach", agent, goal)]
@@ -72,6 +77,7 @@ def navigate_distant(state, agent, goal):
 
 
 def navigate_close(state, agent, goal):
+    """The goal adjacent: the one step onto it."""
     cell, target = state.loc[agent], rigid.board.goal_cells[goal]
     if manhattan(cell, target) == 1:
         return [(step_towards(cell, target), agent)]

@@ -206,3 +206,51 @@ def test_the_covered_examples_make_many_checks(runs):
                 "blocks_gtn", "blocks_goal_splitting"]
     counts = {name: len(runs[name][1].checks) for name in required}
     assert all(count >= 4 for count in counts.values()), counts
+
+
+def _random_towers(blocks: list[int], rng: random.Random) -> dict[int, Any]:
+    stacks: list[list[int]] = []
+    for block in rng.sample(blocks, len(blocks)):
+        if not stacks or rng.random() < 0.3:
+            stacks.append([block])
+        else:
+            rng.choice(stacks).append(block)
+    return {block: "table" if i == 0 else stack[i - 1]
+            for stack in stacks for i, block in enumerate(stack)}
+
+
+def _blocks_problem(api: Any, n: int, seed: int) -> tuple[Any, Any]:
+    rng = random.Random(seed)
+    blocks = list(range(1, n + 1))
+    pos = _random_towers(blocks, rng)
+    state = api.State("s", pos=pos, clear={b: b not in pos.values() for b in blocks},
+                      holding={"hand": False})
+    return state, api.Multigoal("g", pos=_random_towers(blocks, rng))
+
+
+@pytest.mark.parametrize("example,pose", [
+    ("blocks_htn", lambda goal: [("achieve", goal)]),
+    ("blocks_hgn", lambda goal: [goal]),
+    ("blocks_gtn", lambda goal: [goal]),
+])
+def test_random_blocks_problems_plan_as_gtpyhop_2_0_2_plans_them(example, pose):
+    theirs = importlib.import_module(f"gtpyhop.examples.{example}").the_domain
+    with contextlib.redirect_stdout(io.StringIO()):
+        ours = rg.import_unchanged(f"gtpyhop.examples.{example}").the_domain
+    strategy, verbose = gtpyhop_main._current_seek_plan, gtpyhop_main.verbose
+    current = gtpyhop.get_current_domain()
+    try:
+        gtpyhop_main.verbose = 0
+        gtpyhop.set_current_domain(theirs)
+        with contextlib.redirect_stdout(io.StringIO()):
+            gtpyhop.set_recursive_planning(True)
+        for seed in range(8):
+            n = 6 + 2 * seed
+            their_state, their_goal = _blocks_problem(gtpyhop, n, seed)
+            our_state, our_goal = _blocks_problem(rg, n, seed)
+            expected = gtpyhop.find_plan(their_state, pose(their_goal))
+            assert expected, (example, seed)
+            assert rg.find_plan(our_state, pose(our_goal), domain=ours) == expected, seed
+    finally:
+        gtpyhop_main._current_seek_plan, gtpyhop_main.verbose = strategy, verbose
+        gtpyhop_main.current_domain = current
