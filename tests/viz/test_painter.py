@@ -146,3 +146,14 @@ def test_a_zone_over_the_start_shows_around_it(trace):
     assert dominant_colour(image, (2, 5), C) == rgb("zone")
     assert image[5 * C + C // 2, 2 * C + C // 6 + 2].tolist() == list(rgb("start"))
     assert image[5 * C + 2, 2 * C + 2].tolist() == list(rgb("zone"))
+
+
+def test_five_agents_sharing_a_cell_still_paint_at_the_smallest_cell_size():
+    import rhtn
+
+    records = rhtn.run_episode("oreschu", "adaptive", 0.0, 1, record=True)["records"]
+    episode, tick = records[0], dict(records[1])
+    corner = [0, 0] if episode["start"] != [0, 0] else [19, 19]
+    tick["agents"] = [dict(a, cell=corner) for a in tick["agents"]]
+    image = paint(episode, tick, cell_px=8)
+    assert image.shape == (episode["height"] * 8, episode["width"] * 8, 3)

@@ -246,7 +246,8 @@ def _agents(
         for k, agent in enumerate(group):
             cx = x * c + slot * (k % per_row) + slot / 2
             cy = y * c + slot * (k // per_row) + slot / 2
-            radius = slot / 2 - max(1.5, c / 12)
+            # Keep a visible disc however small the cell: a margin may not eat the radius.
+            radius = max(1.0, slot / 2 - max(1.5, c / 12))
             _disc(draw, agent, colours[agent["id"]], cx, cy, radius, c)
 
 
