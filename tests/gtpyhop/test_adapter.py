@@ -213,3 +213,39 @@ def test_todo_items_convert_to_rhtn_tasks_and_back():
     assert tasks == [("t", 1), (MULTIGOAL, goal), ("u",)]
     assert from_tasks(tasks) == [("t", 1), goal, ("u",)]
     assert format_item((MULTIGOAL, goal)) == "<Multigoal g>"
+
+
+def test_a_method_recursing_forever_is_stopped_by_a_budget_not_the_stack(domain):
+    from rhtn.errors import BudgetExceeded
+
+    domain.declare_actions(stay)
+    domain.declare_task_methods("forever", lambda s: [("stay", "alice"), ("forever",)])
+    with pytest.raises(BudgetExceeded):
+        gtpyhop.find_plan(State("s", loc={}), [("forever",)], domain=domain,
+                          max_expansions=10_000)
+
+
+def test_a_goal_method_recursing_on_its_goal_adds_no_verification_per_step(domain):
+    # GTPyhop would pile up one ('_verify_g', ...) per step; each is redundant with the
+    # check the goal's next refinement ends with, so rhtn leaves them out.
+    def inc(s):
+        s.count["n"] += 1
+        return s
+
+    domain.declare_actions(inc)
+    domain.declare_unigoal_methods("count", lambda s, key, n: [("inc",), ("count", key, n)])
+    tree = rhtn.decompose(domain.compiled(), State("s", count={"n": 0}), [("count", "n", 5)])
+    tasks = []
+    stack = list(tree.roots)
+    while stack:
+        node = stack.pop()
+        tasks.append(node.task[0])
+        stack.extend(node.children)
+    assert tasks.count("inc") == 5 and "_verify_g" not in tasks
+
+
+def test_a_goal_method_that_does_not_recurse_is_still_verified(domain):
+    domain.declare_actions(move)
+    domain.declare_unigoal_methods("loc", lambda s, who, to: [("move", who, to)])
+    tree = rhtn.decompose(domain.compiled(), State("s", loc={"a": "x"}), [("loc", "a", "y")])
+    assert [c.task[0] for c in tree.roots[0].children] == ["move", "_verify_g"]

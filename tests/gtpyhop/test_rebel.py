@@ -254,3 +254,13 @@ def test_repairs_see_and_return_multigoals_in_gtpyhop_form(grid):
     decision = agent.decide(start)
     assert decision.action == ("move", 1, 0)
     assert seen and "Multigoal" in seen[0] and "_multigoal" not in str(seen)
+
+
+def test_an_agent_recursing_on_its_goal_keeps_a_short_todo_list(grid):
+    agent = gtpyhop.rebel_agent([("at", "robot", (0, 30))], Compliant())
+    state = State("s", at={"robot": (0, 0)}, puddles={"cells": frozenset()})
+    for tick in range(30):
+        decision = agent.decide(state, tick)
+        state = move(state.copy(), *decision.action[1:])
+        assert len(agent.tasks) <= 2, agent.tasks
+    assert state.at["robot"] == (0, 30) and agent.decide(state).status == "idle"

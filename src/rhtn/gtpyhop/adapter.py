@@ -17,6 +17,11 @@ unigoal; the same precedence decides here which declaration a name stands for):
   its methods are the declared multigoal methods, each followed by
   ``('_verify_mg', method, g)``.
 
+A goal method whose subgoals end with its own goal (``[step, goal]``, the usual way to
+recurse; ``m_split_multigoal`` too) gets no verification task of its own: the goal's
+next refinement ends with one right where it would be, so GTPyhop's check would be
+redundant, and leaving it out keeps the todo list from growing a task per step.
+
 Offline, a verification that fails raises :class:`~rhtn.gtpyhop.goals.GoalNotAchieved`
 (GTPyhop's behaviour: the method is wrong). Online (``online=True``, for R-HTN agents
 acting in a world that may not do what the model says) it posts the goal again, so the
@@ -221,7 +226,7 @@ def _unigoal_method(fn: Callable[..., Any], var: str, verify: bool) -> Callable[
         subgoals = _normalised(subgoals, fn, var)
         if subgoals is None:
             return None
-        if verify:
+        if verify and not (subgoals and subgoals[-1] == (var, arg, value)):
             return [*subgoals, (VERIFY_GOAL, method_name, var, arg, value)]
         return subgoals
 
@@ -239,7 +244,7 @@ def _multigoal_method(fn: Callable[..., Any], verify: bool) -> Callable[..., Any
         subgoals = _normalised(subgoals, fn, "a multigoal")
         if subgoals is None:
             return None
-        if verify:
+        if verify and not (subgoals and subgoals[-1] == (MULTIGOAL, multigoal)):
             return [*subgoals, (VERIFY_MULTIGOAL, method_name, multigoal)]
         return subgoals
 

@@ -189,13 +189,24 @@ class Domain:
         self._compiled[key] = (current, domain)
         return domain
 
-    def find_plan(self, state: Any, todo_list: Sequence[Any]) -> list[tuple[Any, ...]] | bool:
+    def find_plan(
+        self,
+        state: Any,
+        todo_list: Sequence[Any],
+        *,
+        max_expansions: int | None = None,
+        time_limit: float | None = None,
+    ) -> list[tuple[Any, ...]] | bool:
         """Plan for ``todo_list`` from ``state`` in this domain: the actions, or False.
 
         ``[]`` means there is nothing to do. GTPyhop 1.0's semantics: methods are tried
         in declaration order with full backtracking, and an action that leaves the state
-        unchanged stays in the plan. The search is rhtn's (:func:`rhtn.htn.find_plan`).
+        unchanged stays in the plan. The search is rhtn's (:func:`rhtn.htn.find_plan`),
+        which does not recurse, so a method that recurses forever loops instead of
+        overflowing the stack: ``max_expansions`` or ``time_limit`` (seconds) bound the
+        search and raise :class:`~rhtn.errors.BudgetExceeded` when they run out.
         """
+        budget = {"max_expansions": max_expansions, "time_limit": time_limit}
         level = _settings.verbose
         rdomain = self.compiled(echo=level >= 3)
         tasks = to_tasks(todo_list, "the todo list given to find_plan")
@@ -204,14 +215,14 @@ class Domain:
             print(f"    state = {getattr(state, '__name__', state)}")
             print(f"    todo_list = [{', '.join(map(format_item, tasks))}]")
         if level >= 2:
-            tree = decompose(rdomain, state, tasks)
+            tree = decompose(rdomain, state, tasks, **budget)
             plan = None if tree is None else tree.plan
             if tree is not None:
                 print("FP> decomposition:")
                 for root in tree.roots:
                     _print_tree(root, 1)
         else:
-            plan = rhtn_find_plan(rdomain, state, tasks)
+            plan = rhtn_find_plan(rdomain, state, tasks, **budget)
         result: list[tuple[Any, ...]] | bool = False if plan is None else plan
         if level >= 1:
             print(f"FP> result = {result}\n")
@@ -292,15 +303,21 @@ def declare_multigoal_methods(*methods: Callable[..., Any]) -> list[Callable[...
 
 
 def find_plan(
-    state: Any, todo_list: Sequence[Any], *, domain: Domain | None = None
+    state: Any,
+    todo_list: Sequence[Any],
+    *,
+    domain: Domain | None = None,
+    max_expansions: int | None = None,
+    time_limit: float | None = None,
 ) -> list[tuple[Any, ...]] | bool:
     """Plan for ``todo_list`` (tasks, actions, unigoals, multigoals) from ``state``.
 
     Returns the list of actions, ``[]`` when there is nothing to do, or False when no
     plan exists. Plans in ``domain``, by default the current domain; see
-    :meth:`Domain.find_plan` for the semantics.
+    :meth:`Domain.find_plan` for the semantics and the budgets.
     """
-    return _require_domain(domain, "find_plan").find_plan(state, todo_list)
+    return _require_domain(domain, "find_plan").find_plan(
+        state, todo_list, max_expansions=max_expansions, time_limit=time_limit)
 
 
 def pyhop(state: Any, todo_list: Sequence[Any]) -> list[tuple[Any, ...]] | bool:
