@@ -95,3 +95,24 @@ def test_an_error_in_a_worker_reaches_the_caller():
             backend="process",
             workers=2,
         )
+
+
+def test_an_unreachable_ray_address_fails_fast_with_one_message():
+    pytest.importorskip("ray")
+    import socket
+
+    with socket.socket() as free:  # a port nothing listens on once closed
+        free.bind(("127.0.0.1", 0))
+        port = free.getsockname()[1]
+    with pytest.raises(
+        ConfigError, match=f"cannot reach a Ray cluster at --ray-address 127.0.0.1:{port}"
+    ):
+        run_chunks(
+            [list(_grid().specs())[:1]],
+            lambda rows: None,
+            episode_fn=seeded_episode,
+            config_hashes={"oreschu": "h"},
+            backend="ray",
+            workers=1,
+            ray_address=f"127.0.0.1:{port}",
+        )

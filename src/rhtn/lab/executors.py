@@ -181,6 +181,28 @@ def _run_process_pool(
             raise
 
 
+def _check_reachable(address: str, timeout: float = 5.0) -> None:
+    """Fail fast, with one clear message, when nothing listens at a ``host:port`` address.
+
+    Ray itself retries an unreachable cluster for minutes before it gives up. Addresses
+    that are not ``[ray://]host:port`` (such as ``auto``) are left to Ray.
+    """
+    import socket
+
+    target = address.removeprefix("ray://")
+    host, sep, port = target.rpartition(":")
+    if not sep or not host or not port.isdigit():
+        return
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=timeout):
+            pass
+    except OSError as err:
+        raise ConfigError(
+            f"cannot reach a Ray cluster at --ray-address {address}: {err} (start one with "
+            f"`ray start --head`, or leave out --ray-address to start a local Ray)"
+        ) from None
+
+
 def _run_ray(
     chunks: Sequence[Sequence[EpisodeSpec]],
     on_rows: RowsCallback,
@@ -201,6 +223,8 @@ def _run_ray(
         ) from None
     started_here = False
     if not ray.is_initialized():
+        if ray_address:
+            _check_reachable(ray_address)
         try:
             if ray_address:
                 ray.init(address=ray_address, logging_level="error", log_to_driver=False)
