@@ -38,7 +38,10 @@ def test_range_fails_naming_the_probabilities_outside_it():
     cells = _cells("oreschu", "goals", "nonadaptive", [2.2, 1.5, 1.4])
     v = _verdict(cells, "oreschu.goals.nonadaptive")
     assert v.status == FAILS
-    assert v.why == "The 95% interval lies below 2-2.5 at p = 0.1, 0.2 (2 of 3 probabilities)."
+    assert v.why.startswith(
+        "The 95% interval lies below 2-2.5 at p = 0.1, 0.2 (2 of 3 probabilities): "
+        "over all p the mean is 1.7, 15% below the band"
+    )
 
 
 def test_an_interval_that_overlaps_the_range_counts_as_consistent():
@@ -136,14 +139,19 @@ def test_no_cause_is_given_when_the_premise_is_absent():
     )
     v = _verdict(cells, "oreschu.goals.adaptive")
     assert v.status == FAILS and "back and forth" not in v.why
-    # Compliant penalty below range where discrepancies are not the lowest: no cause
-    cells = _cells("oreschu", "penalty", "compliant", [150, 130, 150]) + _cells(
-        "oreschu", "discrepancies", "compliant", [4.0, 5.0, 4.0]
-    )
+
+
+def test_a_near_miss_is_reported_as_one_and_no_cause_is_invented():
+    # Compliant penalty dips below the band at one p only; the mean over all p is inside.
+    cells = _cells("oreschu", "penalty", "compliant", [150, 130, 150])
     v = _verdict(cells, "oreschu.penalty.compliant")
-    assert v.status == FAILS and "red steps" not in v.why
-    cells[3:] = _cells("oreschu", "discrepancies", "compliant", [5.0, 4.0, 5.0])
-    assert (
-        "at that probability the Compliant agents made the fewest red steps"
-        in _verdict(cells, "oreschu.penalty.compliant").why
-    )
+    assert v.status == FAILS
+    assert "over all p the mean is 143, inside 140-160; only 1 of 3 probabilities miss" in v.why
+    assert "red steps" not in v.why
+
+
+def test_a_miss_at_another_level_says_so_and_claims_no_cause():
+    cells = _cells("oreschu", "penalty", "compliant", [130, 128, 126])
+    why = _verdict(cells, "oreschu.penalty.compliant").why
+    assert "over all p the mean is 128, 8.57% below the band" in why
+    assert "no cause is known" in why

@@ -357,28 +357,38 @@ def _cause_adaptive_goals(world: Series, failing: tuple[float, ...]) -> str | No
     )
 
 
-def _fewest_red_steps(world: Series, failing: tuple[float, ...]) -> str | None:
-    """Compliant missing where it made the fewest D-discrepancies (red steps)."""
-    discrepancies = world.get("discrepancies", {}).get("compliant")
-    if not discrepancies or not failing or any(p not in discrepancies for p in failing):
+def _level_against_band(
+    world: Series, failing: tuple[float, ...], claim: Claim
+) -> str | None:
+    """Where a range claim missed: at the edges of the curve only, or at another level.
+
+    This states what the data show and no more; it names no cause that the data cannot
+    show (a correlation across a handful of probabilities is not one).
+    """
+    band = next((c for c in claim.checks if c.kind == "range"), None)
+    series = world.get(claim.measure, {}).get(claim.agent)
+    if band is None or not series or not failing:
         return None
-    pooled = _pooled(discrepancies)
-    at = [discrepancies[p].mean for p in failing]
-    if not all(d < pooled for d in at):
-        return None
-    where = "at that probability" if len(failing) == 1 else "at those probabilities"
+    pooled = _pooled(series)
+    widths = [series[p].half_width for p in failing if p in series]
+    if band.low <= pooled <= band.high:
+        return (
+            f"over all p the mean is {_fmt(pooled)}, inside {_fmt(band.low)}-"
+            f"{_fmt(band.high)}; only {len(failing)} of {len(series)} probabilities miss, at "
+            f"the edge of the band, with intervals about ±{_fmt(max(widths))} wide there"
+        )
+    side, edge = ("below", band.low) if pooled < band.low else ("above", band.high)
+    gap = abs(pooled - edge) / abs(edge) * 100 if edge else math.inf
     return (
-        f"{where} the Compliant agents made the fewest red steps (D-"
-        f"discrepancies {', '.join(_fmt(d) for d in at)} against {_fmt(pooled)} over all "
-        f"p), and a red step costs 20 of an agent's {_ENERGY} points, so fewer of them "
-        f"mean fewer penalty points and more agents with points left to arrive"
+        f"over all p the mean is {_fmt(pooled)}, {_fmt(gap)}% {side} the band: the level "
+        f"differs from the paper's; no cause is known (the paper leaves open details SPEC "
+        f"had to fix, such as the simulated user and the respawn draws), and nothing was "
+        f"tuned to close the gap"
     )
 
 
 _CAUSES = {
-    "oreschu.goals.adaptive": _cause_adaptive_goals,
-    "oreschu.goals.compliant": _fewest_red_steps,
-    "oreschu.penalty.compliant": _fewest_red_steps,
+    "oreschu.goals.adaptive": lambda world, failing, claim: _cause_adaptive_goals(world, failing),
 }
 
 
@@ -424,12 +434,12 @@ def check_claims(cells: Sequence[Cell], claims: Sequence[Claim] = CLAIMS) -> lis
         untested = [o.why for o in outcomes if o.ok is None]
         if failed:
             status, why = FAILS, "; ".join(failed)
-            cause = _CAUSES.get(claim.ident)
+            cause = _CAUSES.get(claim.ident, _level_against_band)
             world = {
                 measure: agents for (w, measure), agents in by_series.items() if w == claim.world
             }
             failing = tuple(p for o in outcomes if o.ok is False for p in o.failing)
-            reason = cause(world, failing) if cause else None
+            reason = cause(world, failing, claim)
             if reason:
                 why += f": {reason}"
         elif untested:
