@@ -35,6 +35,12 @@ class _Config:
     # Integer settings as (name, least value, greatest value or None).
     _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]]
     _probabilities: ClassVar[tuple[str, ...]]
+    # Yes/no settings.
+    _flags: ClassVar[tuple[str, ...]] = ()
+    # Settings added beyond the paper, with the value that keeps the paper's rules. The
+    # hash leaves them out at that value, so the paper's configuration keeps its hash
+    # (stored results are matched to their configuration by it).
+    _extensions: ClassVar[tuple[tuple[str, Any], ...]] = ()
     # The names of the hazard count, size and gap settings, for error messages.
     _layout_names: ClassVar[tuple[str, str, str]]
     # Declared here for the shared checks; the dataclasses below define them as fields.
@@ -56,6 +62,10 @@ class _Config:
                     f"{self.world}: {name} must be a probability from 0 to 1, not {value!r}"
                 )
             object.__setattr__(self, name, float(value))
+        for name in self._flags:
+            value = getattr(self, name)
+            if type(value) is not bool:
+                raise ConfigError(f"{self.world}: {name} must be true or false, not {value!r}")
         self._check()
 
     def _check(self) -> None:
@@ -91,7 +101,9 @@ class _Config:
 
     @classmethod
     def field_type(cls, name: str) -> type:
-        """``int`` or ``float``: how to read setting ``name`` from text."""
+        """``int``, ``float`` or ``bool``: how to read setting ``name`` from text."""
+        if name in cls._flags:
+            return bool
         return float if name in cls._probabilities else int
 
     def to_dict(self) -> dict[str, Any]:
@@ -102,10 +114,15 @@ class _Config:
         """A stable sha256 of the world configuration: the world's name and every setting but ``p``.
 
         ``p`` is left out on purpose: it is the variable an experiment sweeps and is
-        recorded beside the hash, so all episodes of one sweep share one hash.
+        recorded beside the hash, so all episodes of one sweep share one hash. Settings
+        added beyond the paper (``wind``, ``energy_directive``) count only when they are
+        set, so the paper's configuration hashes as it always has.
         """
         settings = self.to_dict()
         del settings["p"]
+        for name, neutral in self._extensions:
+            if settings[name] == neutral:
+                del settings[name]
         return _hash(self.world, settings)
 
     def replace(self, **changes: Any) -> Any:
@@ -130,6 +147,11 @@ class OreschuConfig(_Config):
         red_cost: points for a step into, out of or within red cells.
         max_ticks: the tick cap.
         p: the probability that a red zone respawns at each tick.
+        wind: beyond the paper (Section 8): the probability that a step drifts one cell
+            sideways (see :mod:`rhtn.worlds.wind`); 0 is the paper's world.
+        energy_directive: beyond the paper (Section 8): a hard directive "keep enough
+            energy to reach the destination" of higher priority, and the red-zone
+            directive made soft (see :mod:`rhtn.worlds.energy`).
     """
 
     world: ClassVar[str] = "oreschu"
@@ -145,6 +167,8 @@ class OreschuConfig(_Config):
     red_cost: int = 20
     max_ticks: int = 200
     p: float = 0.0
+    wind: float = 0.0
+    energy_directive: bool = False
 
     _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]] = (
         ("width", 1, None),
@@ -159,7 +183,11 @@ class OreschuConfig(_Config):
         ("red_cost", 0, None),
         ("max_ticks", 0, None),
     )
-    _probabilities: ClassVar[tuple[str, ...]] = ("p",)
+    _probabilities: ClassVar[tuple[str, ...]] = ("p", "wind")
+    _flags: ClassVar[tuple[str, ...]] = ("energy_directive",)
+    _extensions: ClassVar[tuple[tuple[str, Any], ...]] = (
+        ("wind", 0.0), ("energy_directive", False)
+    )
     _layout_names: ClassVar[tuple[str, str, str]] = ("zones", "zone_size", "zone_gap")
 
     def _check(self) -> None:
@@ -191,6 +219,8 @@ class MonsterConfig(_Config):
         goals: how many gold cells the user assigns in an episode, one after the other.
         max_ticks: the tick cap.
         p: the probability that a monster respawns at each tick.
+        wind: beyond the paper (Section 8): the probability that a step drifts one cell
+            sideways (see :mod:`rhtn.worlds.wind`); 0 is the paper's world.
     """
 
     world: ClassVar[str] = "monster"
@@ -207,6 +237,7 @@ class MonsterConfig(_Config):
     goals: int = 2
     max_ticks: int = 100
     p: float = 0.0
+    wind: float = 0.0
 
     _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]] = (
         ("width", 1, None),
@@ -221,7 +252,8 @@ class MonsterConfig(_Config):
         ("goals", 1, None),
         ("max_ticks", 0, None),
     )
-    _probabilities: ClassVar[tuple[str, ...]] = ("monster_hit_chance", "p")
+    _probabilities: ClassVar[tuple[str, ...]] = ("monster_hit_chance", "p", "wind")
+    _extensions: ClassVar[tuple[tuple[str, Any], ...]] = (("wind", 0.0),)
     _layout_names: ClassVar[tuple[str, str, str]] = ("monsters", "monster_size", "monster_gap")
 
     def _check(self) -> None:
@@ -286,8 +318,49 @@ def settings_from_text(world: str, items: list[str] | tuple[str, ...]) -> dict[s
         check_names(world, config_type, {key: None})
         kind = config_type.field_type(key)
         try:
-            settings[key] = kind(text.strip())
+            settings[key] = _flag(text) if kind is bool else kind(text.strip())
         except ValueError:
-            what = "an integer" if kind is int else "a number"
+            what = {int: "an integer", float: "a number", bool: "true or false"}[kind]
             raise ConfigError(f"--set {item!r}: {key} takes {what}, not {text!r}") from None
     return settings
+
+
+def _flag(text: str) -> bool:
+    """``true``/``false`` (also ``yes``/``no``, ``1``/``0``) as a bool; ValueError otherwise."""
+    word = text.strip().lower()
+    if word in ("true", "yes", "1", "on"):
+        return True
+    if word in ("false", "no", "0", "off"):
+        return False
+    raise ValueError(text)
+
+
+#: The name of each world's hazard gap setting: what the world-neutral ``gap`` sets.
+GAP_SETTINGS: Mapping[str, str] = MappingProxyType(
+    {"oreschu": "zone_gap", "monster": "monster_gap"}
+)
+
+
+def gap_setting(world: str, gap: object) -> dict[str, int]:
+    """``{"zone_gap": gap}`` or ``{"monster_gap": gap}``: the world-neutral ``gap`` option.
+
+    ``gap`` is the least number of free cells between two hazards (SPEC: 1). 0 lets
+    hazards touch, edge to edge or corner to corner, so that an agent can be boxed in;
+    hazards never overlap, whatever the gap: each cell belongs to at most one hazard
+    (the occupancy grid holds one, and a directive's witness names one). Placement
+    draws uniformly among the corners that keep the gap, as it does for gap 1.
+
+    >>> gap_setting("monster", 0)
+    {'monster_gap': 0}
+    """
+    if type(gap) is not int or gap < 0:
+        raise ConfigError(
+            f"gap must be a whole number >= 0 (0 lets hazards touch; they never overlap), "
+            f"not {gap!r}"
+        )
+    try:
+        return {GAP_SETTINGS[world]: gap}
+    except KeyError:
+        raise ConfigError(
+            f"unknown world {world!r}; choose one of {', '.join(GAP_SETTINGS)}"
+        ) from None

@@ -5,10 +5,16 @@ on the state the agents before it left, in id order, and the simulator executes 
 chosen move, or the abandonment. Then the hazards respawn. Whenever the simulated user
 gives an agent a new goal (MONSTER's second gold cell), the agent is assigned
 ``reach(agent, goal)``.
+
+Beyond the paper: the agent variants of :mod:`rhtn.worlds.variants` by name, an agent's
+``lookahead`` (how many actions ahead it checks for projected D-discrepancies) and
+``patience`` (``adaptive-wait``'s bound), the world-neutral ``gap`` between hazards,
+and ``timed=True`` to measure the time the agents spend deciding.
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -17,13 +23,14 @@ from rhtn.errors import ConfigError
 from rhtn.htn.tasks import Task
 from rhtn.rebel.agent import Agent
 from rhtn.rebel.decision import ABANDONED, ACTED, Decision
-from rhtn.rebel.policies import Policy, policy_named
+from rhtn.rebel.policies import Policy
 from rhtn.rebel.trace import TraceWriter
-from rhtn.worlds.config import make_config
-from rhtn.worlds.navigation import BOXED_IN
+from rhtn.worlds.config import gap_setting, make_config
+from rhtn.worlds.navigation import is_stop
 from rhtn.worlds.registry import world_named
 from rhtn.worlds.simulator import ACTIVE, GridWorld
 from rhtn.worlds.streams import check_seed
+from rhtn.worlds.variants import VARIANTS, strategy_of, variant_named
 
 
 def reach_tasks(agent: int, goal: int | None) -> list[Task]:
@@ -31,15 +38,30 @@ def reach_tasks(agent: int, goal: int | None) -> list[Task]:
     return [] if goal is None else [("reach", agent, goal)]
 
 
-def as_policy(agent: str | Policy) -> Policy:
-    """The policy an ``agent`` argument names: a built-in name or a Policy object."""
+def as_policy(agent: str | Policy, patience: int | None = None) -> Policy:
+    """The policy an ``agent`` argument names: a variant's name or a Policy object.
+
+    ``patience`` sets ``adaptive-wait``'s bound of ticks (it is refused for any other).
+    """
     if isinstance(agent, Policy):
+        if patience is not None:
+            raise ConfigError("patience goes with an agent named adaptive-wait, not a Policy")
         return agent
     if isinstance(agent, str):
-        return policy_named(agent)
+        return variant_named(agent, patience=patience)
     raise ConfigError(
-        f"agent must be compliant, nonadaptive, adaptive or a Policy object, not {agent!r}"
+        f"agent must be one of {', '.join(VARIANTS)} or a Policy object, not {agent!r}"
     )
+
+
+def world_settings(world: str, gap: int | None, config: dict[str, Any]) -> dict[str, Any]:
+    """``config`` with the world-neutral ``gap`` turned into the world's own gap setting."""
+    if gap is None:
+        return config
+    (name, value), = gap_setting(world, gap).items()
+    if name in config:
+        raise ConfigError(f"give the gap once: gap={gap} and {name}={config[name]}")
+    return {**config, name: value}
 
 
 class Episode:
@@ -57,20 +79,28 @@ class Episode:
         p: float = 0.0,
         seed: int = 0,
         *,
+        lookahead: int = 1,
+        patience: int | None = None,
+        gap: int | None = None,
         trace: str | Path | TraceWriter | None = None,
         record: bool = False,
         decisions: bool = False,
+        timed: bool = False,
         **config: Any,
     ) -> None:
         info = world_named(world)
-        self.policy = as_policy(agent)
+        self.policy = as_policy(agent, patience)
+        strategy_of(self.policy, lookahead)  # a bad lookahead fails here, not mid-episode
+        self.lookahead = lookahead
         self.seed = check_seed(seed)
-        self.world: GridWorld = info.simulator(make_config(info.name, p=p, **config))
+        settings = world_settings(info.name, gap, config)
+        self.world: GridWorld = info.simulator(make_config(info.name, p=p, **settings))
         if trace is not None and not isinstance(trace, str | Path | TraceWriter):
             raise ConfigError(f"trace must be a path or a TraceWriter, not {trace!r}")
         self.trace: str | Path | TraceWriter | None = trace
         self.record = record
         self.keep_decisions = decisions
+        self.timed = timed
 
     def run(self, on_tick: Callable[[GridWorld], None] | None = None) -> dict[str, Any]:
         """Reset the world with the seed and play the episode; return its measures.
@@ -79,8 +109,9 @@ class Episode:
         """
         self.world.reset(self.seed)
         return play(
-            self.world, self.policy, trace=self.trace, record=self.record,
-            decisions=self.keep_decisions, on_tick=on_tick,
+            self.world, self.policy, lookahead=self.lookahead, trace=self.trace,
+            record=self.record, decisions=self.keep_decisions, timed=self.timed,
+            on_tick=on_tick,
         )
 
 
@@ -88,24 +119,29 @@ def play(
     world: GridWorld,
     agent: str | Policy = "adaptive",
     *,
+    lookahead: int = 1,
+    patience: int | None = None,
     trace: str | Path | TraceWriter | None = None,
     record: bool = False,
     decisions: bool = False,
+    timed: bool = False,
     on_tick: Callable[[GridWorld], None] | None = None,
 ) -> dict[str, Any]:
     """Play ``world``, already reset or set up, to the end of its episode with R-HTN agents.
 
-    Each agent is an :class:`~rhtn.rebel.agent.Agent` of the world's domain under the
-    ``agent`` policy, given ``reach(agent, goal)`` for its goal. Arguments and result
-    are those of :func:`run_episode`; ``on_tick(world)`` is called after the start and
-    after every tick.
+    Each agent is an :class:`~rhtn.rebel.agent.Agent` of the world's domain for the
+    variant's repair (:meth:`~rhtn.worlds.GridWorld.domain_for`) under the ``agent``
+    policy, looking ``lookahead`` actions ahead, given ``reach(agent, goal)`` for its
+    goal. Arguments and result are those of :func:`run_episode`; ``on_tick(world)`` is
+    called after the start and after every tick.
     """
-    policy = as_policy(agent)
+    policy = as_policy(agent, patience)
+    strategy = strategy_of(policy, lookahead)
     if trace is not None and not isinstance(trace, str | Path | TraceWriter):
         raise ConfigError(f"trace must be a path or a TraceWriter, not {trace!r}")
     writer = TraceWriter(trace) if isinstance(trace, str | Path) else trace
     try:
-        return _play(world, policy, writer, record, decisions, on_tick)
+        return _play(world, policy, strategy, writer, record, decisions, timed, on_tick)
     finally:
         if writer is not None and writer is not trace:
             writer.close()
@@ -114,17 +150,23 @@ def play(
 def _play(
     world: GridWorld,
     policy: Policy,
+    strategy: Any,
     writer: TraceWriter | None,
     record: bool,
     decisions: bool,
+    timed: bool,
     on_tick: Callable[[GridWorld], None] | None,
 ) -> dict[str, Any]:
-    domain = world.domain
+    domain = world.domain_for(strategy)
     fmt = domain.format_task
+    lookahead = strategy.lookahead
     agents = [
-        Agent(domain, policy, name=i, tasks=reach_tasks(i, goal))
+        Agent(domain, policy, name=i, tasks=reach_tasks(i, goal), lookahead=lookahead)
         for i, goal in enumerate(world.state.goals)
     ]
+    clock = time.perf_counter
+    deciding = 0.0
+    decided = 0
     assigned = list(world.state.goals)
     records: list[dict[str, Any]] | None = [] if record else None
     kept: list[Decision] | None = [] if decisions else None
@@ -137,7 +179,12 @@ def _play(
             records.append(line)
 
     if outputs:
-        emit(world.episode_record(policy.name))
+        head = world.episode_record(policy.name)
+        if strategy.lookahead != 1 or strategy.repair == "wait":
+            head["agent_options"] = {"lookahead": strategy.lookahead}
+            if strategy.repair == "wait":
+                head["agent_options"]["patience"] = strategy.patience
+        emit(head)
         emit(world.tick_record())
     if on_tick is not None:
         on_tick(world)
@@ -147,7 +194,13 @@ def _play(
         for i, agent in enumerate(agents):
             if status[i] != ACTIVE:
                 continue
-            decision = agent.decide(world.state, tick)
+            if timed:
+                started = clock()
+                decision = agent.decide(world.state, tick)
+                deciding += clock() - started
+                decided += 1
+            else:
+                decision = agent.decide(world.state, tick)
             if kept is not None:
                 kept.append(decision)
             if outputs:
@@ -155,7 +208,7 @@ def _play(
             if decision.status == ACTED:
                 world.act(i, decision.action[0])  # type: ignore[index]
             elif decision.status == ABANDONED:
-                world.abandon(i, stopped=_boxed_in(decision))
+                world.abandon(i, stopped=_stops(decision))
             else:  # idle or failed: nothing left to pursue
                 world.abandon(i)
             goal = world.state.goals[i]
@@ -179,6 +232,9 @@ def _play(
     }
     if outputs:
         emit({"type": "measures", **result})
+    if timed:
+        result["decision_seconds"] = deciding
+        result["decision_count"] = decided
     if records is not None:
         result["records"] = records
     if kept is not None:
@@ -186,8 +242,9 @@ def _play(
     return result
 
 
-def _boxed_in(decision: Decision) -> bool:
-    return bool(decision.events) and decision.events[-1].note == BOXED_IN
+def _stops(decision: Decision) -> bool:
+    """True when the abandonment stops the agent for good (boxed in, only hard breaks left)."""
+    return bool(decision.events) and is_stop(decision.events[-1].note)
 
 
 def run_episode(
@@ -196,24 +253,39 @@ def run_episode(
     p: float = 0.0,
     seed: int = 0,
     *,
+    lookahead: int = 1,
+    patience: int | None = None,
+    gap: int | None = None,
     trace: str | Path | TraceWriter | None = None,
     record: bool = False,
     decisions: bool = False,
+    timed: bool = False,
     **config: Any,
 ) -> dict[str, Any]:
     """Play one episode of ``world`` and return its measures.
 
     Args:
         world: ``"oreschu"`` or ``"monster"``.
-        agent: ``"compliant"``, ``"nonadaptive"``, ``"adaptive"`` or a Policy object.
+        agent: a variant's name (``"compliant"``, ``"nonadaptive"``, ``"adaptive"``,
+            ``"adaptive-plan"``, ``"adaptive-wait"``; see :mod:`rhtn.worlds.variants`) or
+            a Policy object.
         p: the probability that each hazard respawns at each tick.
         seed: the episode's seed (a non-negative integer); the same world, settings and
             seed give the same map for every agent.
+        lookahead: how many actions ahead the agents check for projected
+            D-discrepancies (1: the paper's agents).
+        patience: ``adaptive-wait``'s bound, the most ticks it waits per goal (default
+            :data:`rhtn.worlds.patience.DEFAULT_PATIENCE`).
+        gap: the least number of free cells between two hazards, in either world (it
+            sets ``zone_gap`` or ``monster_gap``; 0 lets hazards touch).
         trace: a path or a :class:`~rhtn.rebel.trace.TraceWriter` to write the JSON Lines
             trace to (``docs/trace-format.md``).
         record: also return the trace records as a list under ``"records"``.
         decisions: also return every :class:`~rhtn.rebel.decision.Decision` under
             ``"decisions"``.
+        timed: also return ``"decision_seconds"``, the wall-clock seconds spent in the
+            agents' decisions, and ``"decision_count"``, how many there were (not a
+            measure: it varies from run to run).
         **config: settings of the world's configuration (``energy=50``, ``zones=5``);
             an unknown one raises :class:`~rhtn.errors.ConfigError` naming the valid ones.
 
@@ -229,6 +301,7 @@ def run_episode(
     0
     """
     episode = Episode(
-        world, agent, p, seed, trace=trace, record=record, decisions=decisions, **config
+        world, agent, p, seed, lookahead=lookahead, patience=patience, gap=gap, trace=trace,
+        record=record, decisions=decisions, timed=timed, **config,
     )
     return episode.run()

@@ -29,8 +29,10 @@ from rhtn.rebel.repairs import Abandon
 from rhtn.worlds.config import MonsterConfig
 from rhtn.worlds.goals import goal_name
 from rhtn.worlds.grid import DELTAS, Board, Cell, GridState, HazardId, lay_out, unknown_move
-from rhtn.worlds.navigation import navigation_domain, repairs_for
+from rhtn.worlds.navigation import navigation_domain
 from rhtn.worlds.simulator import ABANDONED, ACTIVE, DEAD, REACHED, STOPPED, GridWorld
+from rhtn.worlds.strategies import Strategy, repair_procedure
+from rhtn.worlds.wind import drift, on_every_outcome
 
 NPC = 0
 """The NPC's agent id: MONSTER has one agent."""
@@ -60,15 +62,27 @@ def coward_abandons(discrepancy: Discrepancy, state: GridState) -> Abandon | Non
     return Abandon(f"its gold cell {goal_name(goal)} holds monster {monster}")
 
 
-def monster_domain() -> Domain:
-    """MONSTER's HTN domain: ``reach``, the moves, delta_monster and the Coward's repairs."""
-    domain = navigation_domain("monster")
+def monster_domain(
+    config: MonsterConfig | None = None, strategy: Strategy | None = None
+) -> Domain:
+    """MONSTER's HTN domain: ``reach``, the moves, delta_monster and the Coward's repairs.
+
+    ``config`` (default: the paper's) says whether there is wind; ``strategy`` (default:
+    the paper's greedy repair) which repair Adaptive uses. Every strategy keeps the
+    Coward's trait, except that a patient NPC first waits beside its gold.
+    """
+    config = config or MonsterConfig()
+    strategy = strategy or Strategy()
+    wind = config.wind > 0.0
+    domain = navigation_domain("monster", wind=wind, waits=strategy.repair == "wait")
     domain.directive(
         "monster",
         description="never share a cell with a monster (delta_monster)",
         explain=explain_monster,
-    )(meets_monster)
-    repair = repairs_for(domain, before=coward_abandons)
+    )(on_every_outcome(meets_monster) if wind else meets_monster)
+    repair = repair_procedure(
+        domain, strategy, p=config.p, hazard="monster", before=coward_abandons
+    )
     domain.repair_state(repair)
     domain.repair_effect(repair)
     return domain
@@ -95,9 +109,9 @@ class Monster(GridWorld):
     config_type = MonsterConfig
     config: MonsterConfig
 
-    def build_domain(self) -> Domain:
-        """MONSTER's HTN domain (see :func:`monster_domain`)."""
-        return monster_domain()
+    def build_domain(self, strategy: Strategy | None = None) -> Domain:
+        """MONSTER's HTN domain for this configuration (see :func:`monster_domain`)."""
+        return monster_domain(self.config, strategy)
 
     def _counts(self) -> tuple[int, int]:
         return self.config.gold_cells, self.config.monsters
@@ -156,7 +170,8 @@ class Monster(GridWorld):
         ``stay``, a move off the grid, and any move once the NPC is no longer active
         change nothing. A move onto a monster's cell is a D-discrepancy and starts a
         fight; if the NPC survives it collects the cell's coins, and reaching its goal
-        makes the user assign the next one.
+        makes the user assign the next one. Under wind the step may land beside the cell
+        it aimed at (:func:`~rhtn.worlds.wind.drift`).
         """
         if agent != NPC or self.status[NPC] != ACTIVE:
             self._check_agent(agent)
@@ -171,6 +186,10 @@ class Monster(GridWorld):
         board = state.board
         if delta == (0, 0) or not (0 <= x < board.width and 0 <= y < board.height):
             return
+        wind = self.config.wind
+        if wind:
+            x, y = drift(self.streams.wind, wind, state.cells[NPC], move, board.width,
+                         board.height)
         cell = (x, y)
         self.state = GridState(board, (cell,), state.goals)
         monster = board.hazard_at[y][x]

@@ -8,32 +8,52 @@ Tasks (paper Sections 4 and 6):
   adjacent: the one step onto it). A step reduces the vertical distance first, then the
   horizontal, so the steps follow a shortest path.
 - ``("up", agent)``, ``("down", agent)``, ``("left", agent)``, ``("right", agent)``: the
-  actions; each moves ``agent`` one cell and is not applicable off the grid.
+  actions; each moves ``agent`` one cell and is not applicable off the grid. Under wind
+  (``wind > 0``) they project to a :class:`~rhtn.worlds.wind.Belief` over every landing.
+- ``("stay", agent)``, only in the domains of agents that wait (``adaptive-wait``).
 
 :func:`steer_around` is the Adaptive repair of SPEC section 2: replace the blocked step
-by the safe move closest to the goal.
+by the safe move closest to the goal. Beyond the paper it also resolves directive
+conflicts (:mod:`rhtn.rebel.conflicts`) and, for an agent that looks ahead, prefers a
+move whose projection stays clear as far as the agent looks.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
 
 from rhtn.htn.domain import Domain
 from rhtn.htn.tasks import Task, format_task
-from rhtn.rebel.directives import Discrepancy
+from rhtn.rebel.conflicts import Candidate, hard_blockers, least_violating
+from rhtn.rebel.directives import Directive, Discrepancy
 from rhtn.rebel.repairs import Abandon, Repair
 from rhtn.worlds.goals import goal_name
-from rhtn.worlds.grid import DELTAS, STEPS, GridState, manhattan, step_towards
+from rhtn.worlds.grid import DELTAS, STEPS, Cell, GridState, manhattan, step_towards
+from rhtn.worlds.wind import windy_move
 
 BOXED_IN = "no safe move: boxed in"
 """The note of the abandonment when every move would violate a directive: the agent stops."""
+
+STOPS = "; it stops"
+"""How every other note of an abandonment that stops the agent for good ends."""
+
+
+def is_stop(note: str) -> bool:
+    """True when an abandonment's note says the agent stops for good (no safe way on).
+
+    An agent that stops has no safe move or no safe path left (or only hard directives
+    to break); one that merely abandons its goal (Nonadaptive, the Coward, a patient
+    agent out of patience) awaits a new one. The episode tells them apart by this.
+    """
+    return note == BOXED_IN or note.endswith(STOPS)
 
 
 def format_navigation_task(task: Task) -> str:
     """Render a task the paper's way, goals by colour: ``reach(3, pink)``, ``down(3)``."""
     if task[0] == "reach" and len(task) == 3 and type(task[2]) is int:
         return f"reach({task[1]}, {goal_name(task[2])})"
+    if task[0] == "patience" and len(task) == 3 and type(task[2]) is int:
+        return f"patience({task[1]}, {task[2]} tick{'' if task[2] == 1 else 's'} left)"
     return format_task(task)
 
 
@@ -68,14 +88,34 @@ def _move_action(dx: int, dy: int) -> Callable[[GridState, int], GridState | Non
     return move
 
 
-def navigation_domain(name: str) -> Domain:
+def stay(state: GridState, agent: int) -> GridState:
+    """The action ``stay``: the agent waits where it is (no cost, no drift)."""
+    return state
+
+
+def patience_left(state: GridState, agent: int, ticks: int) -> list[Task]:
+    """``patience(agent, ticks)`` decomposes to nothing: it only carries the ticks left.
+
+    A patient agent's repair keeps this task at the end of its task list and reads how
+    many more ticks it may wait for its goal (see :mod:`rhtn.worlds.patience`).
+    """
+    return []
+
+
+def navigation_domain(name: str, *, wind: bool = False, waits: bool = False) -> Domain:
     """A domain with ``reach``, its two methods and the four moves; directives come later.
 
     Each world adds its directive and its repair procedures to the domain this returns.
+    ``wind`` makes the moves project every landing (:mod:`rhtn.worlds.wind`); ``waits``
+    adds the ``stay`` action and the ``patience`` task of an agent that waits.
     """
     domain = Domain(name, task_formatter=format_navigation_task)
     for step in STEPS:
-        domain.add_action(_move_action(*DELTAS[step]), name=step)
+        action = windy_move(step) if wind else _move_action(*DELTAS[step])
+        domain.add_action(action, name=step)
+    if waits:
+        domain.add_action(stay, name="stay")
+        domain.add_method("patience", patience_left, name="patience_left")
     domain.add_method("reach", navigate_distant, name="navigate_distant")
     domain.add_method("reach", navigate_close, name="navigate_close")
     return domain
@@ -95,8 +135,90 @@ def safe_steps(domain: Domain, state: GridState, agent: int) -> list[tuple[Task,
     return safe
 
 
+def step_options(
+    domain: Domain, state: GridState, agent: int
+) -> list[tuple[Task, GridState, tuple[Directive, ...]]]:
+    """Every on-grid move (not stay) in tie order, its projected state and what it breaks.
+
+    Under wind the projected state is a belief, and a directive counts as broken when
+    any landing breaks it.
+    """
+    options = []
+    directives = domain.directives
+    for step in STEPS:
+        task = (step, agent)
+        after = domain.apply(state, task)
+        if after is None:
+            continue
+        options.append((task, after, tuple(d for d in directives if d.predicate(after, agent))))
+    return options
+
+
+def clear_depth(
+    domain: Domain, after: GridState, agent: int, target: Cell, horizon: int
+) -> int:
+    """How many actions ahead a move whose result ``after`` is clean stays clear (1..horizon).
+
+    Projects what ``reach`` does next from ``after``, the HTN's shortest path (vertical
+    distance first), checking every directive on each projected state, as an agent with
+    ``lookahead=horizon`` will. Reaching the goal first counts as clear to the horizon.
+    """
+    state = after
+    for depth in range(2, horizon + 1):
+        move = step_towards(state.cells[agent], target)
+        if move is None:
+            return horizon
+        state = domain.apply(state, (move, agent))
+        if state is None or any(d.predicate(state, agent) for d in domain.directives):
+            return depth - 1
+    return horizon
+
+
+def stop_for_conflict(domain: Domain, candidates: Sequence[Candidate]) -> Abandon:
+    """The abandonment when no candidate move is left: boxed in, or only hard breaks left."""
+    if all(d.hard for d in domain.directives):
+        return Abandon(BOXED_IN)  # SPEC 2: an empty A(s) stops the agent
+    blockers = hard_blockers(candidates)
+    return Abandon(
+        f"only hard directives remain: every move breaks {', '.join(blockers)}{STOPS}"
+        if blockers else BOXED_IN,
+        alternatives=tuple((c.action, c.score) for c in candidates),
+    )
+
+
+def resolve_conflict(
+    domain: Domain,
+    options: Sequence[tuple[Task, GridState, tuple[Directive, ...]]],
+    score: Callable[[GridState], float],
+    rest: Sequence[Task],
+) -> Repair | Abandon:
+    """No clean move: break only the lowest-priority soft directives, or stop (Section 8).
+
+    Every option is a :class:`~rhtn.rebel.conflicts.Candidate`; the chosen one replaces
+    the blocked step and the justification becomes the note. When the chosen step is
+    the blocked one itself, the repair returns the same task list, so the agent goes
+    ahead with it and its decision carries the justification.
+    """
+    candidates = [Candidate(task, breaks, score(after)) for task, after, breaks in options]
+    choice = least_violating(candidates, format_navigation_task)
+    if choice is None:
+        return stop_for_conflict(domain, candidates)
+    best = choice.candidate.action
+    return Repair(
+        [best, *rest],
+        replacement=best,
+        alternatives=tuple((c.action, c.score) for c in candidates),
+        note=choice.justification,
+    )
+
+
 def steer_around(
-    domain: Domain, discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]
+    domain: Domain,
+    discrepancy: Discrepancy,
+    state: GridState,
+    tasks: Sequence[Task],
+    *,
+    lookahead: int = 1,
 ) -> Repair | Abandon:
     """Replace the blocked step by the safe move that ends closest to the goal (SPEC 2).
 
@@ -104,25 +226,39 @@ def steer_around(
     right; an empty A(s) abandons with :data:`BOXED_IN`. When nothing follows the blocked
     step (``navigate_close`` leaves no ``reach`` behind it), ``reach`` is put back after
     the replacement so the agent still heads for its goal after stepping aside.
+
+    Beyond the paper: with ``lookahead`` n > 1, the safe moves whose projection stays
+    clear for the most actions (up to n, :func:`clear_depth`) are preferred, then the
+    closest; when none is clear all the way, the agent goes ahead with the one that stays
+    clear longest, and its decision says so. When no move is clean and some directive is
+    soft, :func:`resolve_conflict` picks the least-violating move.
     """
     agent = discrepancy.agent
     goal = state.goals[agent]
     if goal is None:
         return Abandon("it has no goal to steer towards")
     target = state.board.goal_cells[goal]
-    scored = [
-        (task, manhattan(after.cells[agent], target))
-        for task, after in safe_steps(domain, state, agent)
-    ]
-    if not scored:
-        return Abandon(BOXED_IN)
-    best, distance = min(scored, key=_distance)  # min keeps the first of equal distances
+    options = step_options(domain, state, agent)
     rest = list(tasks[1:]) or [("reach", agent, goal)]
+    clean = [(task, after) for task, after, breaks in options if not breaks]
+    if not clean:
+        return resolve_conflict(
+            domain, options, lambda after: manhattan(after.cells[agent], target), rest
+        )
+    scored = [(task, manhattan(after.cells[agent], target)) for task, after in clean]
+    if lookahead <= 1:
+        best, distance = min(scored, key=_distance)  # min keeps the first of equal distances
+        note = _why(best, distance, scored, goal)
+    else:
+        depths = [clear_depth(domain, after, agent, target, lookahead) for _, after in clean]
+        k = min(range(len(scored)), key=lambda i: (-depths[i], scored[i][1]))
+        best, distance = scored[k]
+        note = _why_ahead(best, distance, depths[k], lookahead, goal)
     return Repair(
         [best, *rest],
         replacement=best,
         alternatives=tuple(scored),
-        note=_why(best, distance, scored, goal),
+        note=note,
     )
 
 
@@ -145,17 +281,12 @@ def _why(best: Task, distance: int, scored: list[tuple[Task, int]], goal: int) -
     return f"{where} instead of {other}"
 
 
-def repairs_for(
-    domain: Domain,
-    before: Callable[[Discrepancy, GridState], Abandon | None] | None = None,
-) -> Callable[[Discrepancy, GridState, Sequence[Task]], Any]:
-    """A repair procedure: ``before`` may abandon first, else :func:`steer_around`."""
-
-    def repair(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
-        if before is not None:
-            verdict = before(discrepancy, state)
-            if verdict is not None:
-                return verdict
-        return steer_around(domain, discrepancy, state, tasks)
-
-    return repair
+def _why_ahead(best: Task, distance: int, depth: int, lookahead: int, goal: int) -> str:
+    """The note of a choice made looking ``lookahead`` actions ahead."""
+    where = f"{distance} step{'' if distance == 1 else 's'} from {goal_name(goal)}"
+    if depth >= lookahead:
+        return f"{where}, clear {lookahead} actions ahead"
+    return (
+        f"{where}; no safe move stays clear {lookahead} actions ahead, "
+        f"{format_task(best)} stays clear longest ({depth})"
+    )

@@ -13,6 +13,12 @@ delta_i; zones never overlap, so at most one delta_i holds in a state, and this 
 checks them all with one O(1) lookup in the occupancy grid whose witness is the zone's
 number i. The repair (Adaptive) is :func:`~rhtn.worlds.navigation.steer_around`, for an
 immediate and a projected D-discrepancy alike.
+
+Beyond the paper: ``wind`` (:mod:`rhtn.worlds.wind`) makes steps drift and the directives
+check every landing; ``energy_directive`` (:mod:`rhtn.worlds.energy`) adds the hard
+directive "keep enough energy to reach the destination" and makes the red-zone one soft;
+the agent variants ``adaptive-plan`` and ``adaptive-wait`` use other repairs
+(:mod:`rhtn.worlds.strategies`).
 """
 
 from __future__ import annotations
@@ -23,9 +29,12 @@ from typing import Any
 from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
 from rhtn.worlds.config import OreschuConfig
+from rhtn.worlds.energy import Costs, EnergyRule, EnergyState, explain_energy
 from rhtn.worlds.grid import DELTAS, Board, Cell, GridState, HazardId, lay_out, unknown_move
-from rhtn.worlds.navigation import navigation_domain, repairs_for
+from rhtn.worlds.navigation import navigation_domain
 from rhtn.worlds.simulator import ABANDONED, ACTIVE, REACHED, STOPPED, GridWorld
+from rhtn.worlds.strategies import Strategy, repair_procedure
+from rhtn.worlds.wind import drift, on_every_outcome
 
 
 def in_red_zone(state: GridState, agent: int) -> HazardId | None:
@@ -39,15 +48,34 @@ def explain_red_zone(zone: Any, projected: bool) -> str:
     return f"it would enter red zone {zone}" if projected else f"it is inside red zone {zone}"
 
 
-def oreschu_domain() -> Domain:
-    """O-RESCHU's HTN domain: ``reach``, the moves, the red-zone directive and the repairs."""
-    domain = navigation_domain("oreschu")
+def oreschu_domain(
+    config: OreschuConfig | None = None, strategy: Strategy | None = None
+) -> Domain:
+    """O-RESCHU's HTN domain: ``reach``, the moves, the red-zone directive and the repairs.
+
+    ``config`` (default: the paper's) says whether there is wind and an energy
+    directive; ``strategy`` (default: the paper's greedy repair) which repair Adaptive uses.
+    """
+    config = config or OreschuConfig()
+    strategy = strategy or Strategy()
+    wind = config.wind > 0.0
+    domain = navigation_domain("oreschu", wind=wind, waits=strategy.repair == "wait")
+    red = on_every_outcome(in_red_zone) if wind else in_red_zone
     domain.directive(
         "red_zone",
         description="never be inside a red zone (one directive per zone, delta_i)",
         explain=explain_red_zone,
-    )(in_red_zone)
-    repair = repairs_for(domain)
+        hard=not config.energy_directive,
+    )(red)
+    if config.energy_directive:
+        rule = EnergyRule(Costs(config.step_cost, config.red_cost))
+        domain.directive(
+            "energy",
+            description="keep enough energy to reach the destination",
+            priority=1,
+            explain=explain_energy,
+        )(on_every_outcome(rule) if wind else rule)
+    repair = repair_procedure(domain, strategy, p=config.p, hazard="red zone")
     domain.repair_state(repair)
     domain.repair_effect(repair)
     return domain
@@ -71,9 +99,9 @@ class Oreschu(GridWorld):
     config_type = OreschuConfig
     config: OreschuConfig
 
-    def build_domain(self) -> Domain:
-        """O-RESCHU's HTN domain (see :func:`oreschu_domain`)."""
-        return oreschu_domain()
+    def build_domain(self, strategy: Strategy | None = None) -> Domain:
+        """O-RESCHU's HTN domain for this configuration (see :func:`oreschu_domain`)."""
+        return oreschu_domain(self.config, strategy)
 
     def _counts(self) -> tuple[int, int]:
         return self.config.destinations, self.config.zones
@@ -102,7 +130,14 @@ class Oreschu(GridWorld):
             raise ConfigError(
                 f"oreschu: agents={c.agents}, but {len(cells)} cells and {len(goals)} goals given"
             )
-        self.state = GridState(self.board, cells, tuple(goals))
+        if c.energy_directive:
+            # The points are a fluent of the planning state, for the energy directive.
+            self.state: GridState = EnergyState(
+                self.board, cells, tuple(goals), (c.energy,) * c.agents,
+                Costs(c.step_cost, c.red_cost),
+            )
+        else:
+            self.state = GridState(self.board, cells, tuple(goals))
         self.energy = [c.energy] * c.agents
         self.spent = [0] * c.agents
         self.penalty = 0
@@ -117,7 +152,8 @@ class Oreschu(GridWorld):
         ``stay``, a move off the grid, and any move of an inactive agent change nothing.
         A step costs ``step_cost``, or ``red_cost`` when it starts or ends inside a red
         zone; one ending inside a zone is a D-discrepancy. Reaching the destination
-        ends the agent's work (``reached``); running out of points stops it.
+        ends the agent's work (``reached``); running out of points stops it. Under wind
+        the step may land beside the cell it aimed at (:func:`~rhtn.worlds.wind.drift`).
         """
         if self.status[agent] != ACTIVE:
             self._check_agent(agent)
@@ -133,9 +169,11 @@ class Oreschu(GridWorld):
         board = state.board
         if (dx == 0 and dy == 0) or not (0 <= nx < board.width and 0 <= ny < board.height):
             return
+        c = self.config
+        if c.wind:
+            nx, ny = drift(self.streams.wind, c.wind, (x, y), move, board.width, board.height)
         hazard_at = board.hazard_at
         entered = hazard_at[ny][nx]
-        c = self.config
         red = entered is not None or hazard_at[y][x] is not None
         cost = c.red_cost if red else c.step_cost
         if entered is not None:

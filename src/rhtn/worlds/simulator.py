@@ -27,6 +27,7 @@ from rhtn.htn.domain import Domain
 from rhtn.worlds.config import check_names
 from rhtn.worlds.goals import goal_color, goal_name
 from rhtn.worlds.grid import Board, Cell, GridState
+from rhtn.worlds.strategies import Strategy
 from rhtn.worlds.streams import Streams, check_seed
 
 ACTIVE = "active"
@@ -72,6 +73,8 @@ class GridWorld:
             config = config.replace(**overrides)
         self.config = config
         self.domain: Domain = self.build_domain()
+        # One domain per repair strategy, built when an agent first needs it.
+        self._domains: dict[Strategy, Domain] = {Strategy(): self.domain}
         self.seed: int | None = None
         self.done = True
 
@@ -81,9 +84,19 @@ class GridWorld:
 
     # -- what each world defines --------------------------------------------------------
 
-    def build_domain(self) -> Domain:
-        """The world's HTN domain with its directive and repairs."""
+    def build_domain(self, strategy: Strategy | None = None) -> Domain:
+        """The world's HTN domain with its directive and the repairs of ``strategy``."""
         raise NotImplementedError
+
+    def domain_for(self, strategy: Strategy) -> Domain:
+        """The domain whose repairs follow ``strategy`` (``world.domain`` for the paper's).
+
+        Built once per world and strategy; it reads the board of the current episode.
+        """
+        domain = self._domains.get(strategy)
+        if domain is None:
+            domain = self._domains[strategy] = self.build_domain(strategy)
+        return domain
 
     def _lay_out(self) -> Board:
         raise NotImplementedError

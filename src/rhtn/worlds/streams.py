@@ -1,6 +1,6 @@
 """Seeded random streams: one independent generator per kind of chance in an episode.
 
-An episode's seed gives four ``random.Random`` streams, each seeded from the text
+An episode's seed gives six ``random.Random`` streams, each seeded from the text
 ``"rhtn/<seed>/<stream>"`` (``random.Random`` hashes text seeds with SHA-512, the same on
 every platform and Python version since 3.2):
 
@@ -9,7 +9,10 @@ every platform and Python version since 3.2):
 - ``respawn``: each hazard's respawn coin (one draw per hazard per tick, always, so the
   coins line up tick by tick whatever the agents do);
 - ``place``: where a respawning hazard lands;
-- ``fight``: MONSTER's fight rounds.
+- ``fight``: MONSTER's fight rounds;
+- ``wind``: whether and which way each step drifts (the ``wind`` setting, beyond the
+  paper); drawn only when wind is on, and from its own stream, so turning wind on
+  leaves every other stream's draws as they were.
 
 So the same (world, configuration, seed) lays out the same map and makes the same user
 choices for every agent variant, and the respawn coins agree for as long as the episodes
@@ -25,7 +28,7 @@ from dataclasses import dataclass
 
 from rhtn.errors import ConfigError
 
-STREAMS = ("map", "user", "respawn", "place", "fight")
+STREAMS = ("map", "user", "respawn", "place", "fight", "wind")
 
 
 def check_seed(seed: object) -> int:
@@ -44,6 +47,7 @@ class Streams:
     respawn: random.Random
     place: random.Random
     fight: random.Random
+    wind: random.Random
 
     @classmethod
     def from_seed(cls, seed: int) -> Streams:
