@@ -6,7 +6,7 @@ import pytest
 
 from rhtn.errors import ConfigError
 from rhtn.worlds import MonsterConfig, OreschuConfig, make_config
-from rhtn.worlds.config import settings_from_text
+from rhtn.worlds.config import gap_setting, settings_from_text
 
 
 def test_oreschu_defaults_are_spec_section_2():
@@ -94,3 +94,27 @@ def test_settings_from_text_reads_each_field_as_its_type():
         settings_from_text("monster", ["coins=many"])
     with pytest.raises(ConfigError, match="write a setting as key=value"):
         settings_from_text("monster", ["coins"])
+
+
+def test_settings_beyond_the_paper_leave_its_hash_alone_until_they_are_set():
+    base = OreschuConfig().config_hash()
+    assert OreschuConfig(wind=0.0, energy_directive=False).config_hash() == base
+    assert OreschuConfig(wind=0.1).config_hash() != base
+    assert OreschuConfig(energy_directive=True).config_hash() != base
+    assert MonsterConfig(wind=0.2).config_hash() != MonsterConfig().config_hash()
+    assert OreschuConfig().to_dict()["wind"] == 0.0
+
+
+def test_the_world_neutral_gap_names_each_worlds_own_setting():
+    assert gap_setting("oreschu", 0) == {"zone_gap": 0}
+    assert gap_setting("monster", 2) == {"monster_gap": 2}
+    for bad in (-1, 0.5, True):
+        with pytest.raises(ConfigError, match="gap must be a whole number >= 0"):
+            gap_setting("oreschu", bad)
+
+
+def test_yes_no_settings_are_read_from_text():
+    assert settings_from_text("oreschu", ["energy_directive=true", "wind=0.2"]) == {
+        "energy_directive": True, "wind": 0.2}
+    with pytest.raises(ConfigError, match="energy_directive takes true or false"):
+        settings_from_text("oreschu", ["energy_directive=maybe"])

@@ -170,3 +170,40 @@ def test_monster_measures_stay_within_their_bounds(agent, p, seed, monsters, coi
     assert 0 <= result["ticks"] <= 100
     if agent != "compliant":
         assert result["discrepancies"] == 0 and result["deaths"] == 0
+
+
+def test_gap_0_lets_hazards_touch_but_never_overlap():
+    from rhtn.worlds import Monster
+
+    world = Oreschu(zone_gap=0, zones=60)
+    world.reset(seed=2)
+    covered = [cell for k in range(60) for cell in world.board.cells_of(k)]
+    assert len(covered) == len(set(covered)) == 240  # each cell in at most one zone
+    touching = any(
+        (x + dx, y + dy) in set(world.board.cells_of(j))
+        for k in range(60) for x, y in world.board.cells_of(k)
+        for dx, dy in ((1, 0), (0, 1)) for j in range(60) if j != k
+    )
+    assert touching
+    assert run_episode("monster", "adaptive", 0.1, 3, gap=0) == run_episode(
+        "monster", "adaptive", 0.1, 3, monster_gap=0)
+    with pytest.raises(ConfigError, match="give the gap once"):
+        run_episode("oreschu", gap=0, zone_gap=1)
+    with pytest.raises(ConfigError, match="gap must be a whole number >= 0"):
+        Episode("oreschu", gap=-1)
+    assert Monster(monster_gap=0).config.monster_gap == 0
+
+
+def test_timed_episodes_count_the_decisions_and_their_seconds_apart_from_the_measures():
+    plain = run_episode("oreschu", "adaptive-plan", 0.2, 7)
+    timed = run_episode("oreschu", "adaptive-plan", 0.2, 7, timed=True)
+    assert timed.pop("decision_count") > 0 and timed.pop("decision_seconds") > 0
+    assert timed == plain
+
+
+def test_the_trace_names_the_agents_options_beyond_the_paper():
+    head = run_episode("oreschu", "adaptive-wait", 0.2, 7, lookahead=2, patience=5,
+                       record=True)["records"][0]
+    assert head["agent"] == "adaptive-wait"
+    assert head["agent_options"] == {"lookahead": 2, "patience": 5}
+    assert "agent_options" not in run_episode("oreschu", "adaptive", record=True)["records"][0]

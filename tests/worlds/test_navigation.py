@@ -77,3 +77,29 @@ def test_a_repair_after_navigate_close_keeps_heading_for_the_goal():
     assert decision.action == ("down", 0)
     assert decision.events[0].note == "2 steps from pink, the only safe move"
     assert agent.tasks == [("reach", 0, 0)]
+
+
+def test_a_move_is_clear_as_many_actions_ahead_as_reachs_route_from_it_stays_clear():
+    from rhtn.worlds.navigation import clear_depth
+
+    picture = """
+    S0 .  .
+    .  .  .
+    .  .  .
+    #  #  .
+    #  #  .
+    a  .  .
+    """
+    world = from_ascii("oreschu", picture)
+    down = world.domain.apply(world.state, ("down", 0))
+    right = world.domain.apply(world.state, ("right", 0))
+    assert clear_depth(world.domain, down, 0, (0, 5), 3) == 2
+    assert clear_depth(world.domain, right, 0, (0, 5), 3) == 3
+    assert clear_depth(world.domain, right, 0, (0, 5), 9) == 3
+
+
+def test_stops_are_told_apart_from_abandonments_by_their_note():
+    from rhtn.worlds.navigation import BOXED_IN, is_stop
+
+    assert is_stop(BOXED_IN) and is_stop("boxed in: no safe path to pink; it stops")
+    assert not is_stop("it abandons its task and awaits a new one")

@@ -21,6 +21,7 @@ move whose projection stays clear as far as the agent looks.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import Any
 
 from rhtn.htn.domain import Domain
 from rhtn.htn.tasks import Task, format_task
@@ -190,26 +191,42 @@ def resolve_conflict(
     domain: Domain,
     options: Sequence[tuple[Task, GridState, tuple[Directive, ...]]],
     score: Callable[[GridState], float],
+    tasks: Sequence[Task],
     rest: Sequence[Task],
 ) -> Repair | Abandon:
     """No clean move: break only the lowest-priority soft directives, or stop (Section 8).
 
     Every option is a :class:`~rhtn.rebel.conflicts.Candidate`; the chosen one replaces
-    the blocked step and the justification becomes the note. When the chosen step is
-    the blocked one itself, the repair returns the same task list, so the agent goes
-    ahead with it and its decision carries the justification.
+    the blocked step (``tasks[0]``) and ``rest`` follows it, and the justification
+    becomes the note. When the chosen step is the blocked one itself, the task list is
+    kept as it is, so the agent goes ahead with it and its decision carries the
+    justification.
     """
     candidates = [Candidate(task, breaks, score(after)) for task, after, breaks in options]
     choice = least_violating(candidates, format_navigation_task)
     if choice is None:
         return stop_for_conflict(domain, candidates)
     best = choice.candidate.action
-    return Repair(
-        [best, *rest],
-        replacement=best,
-        alternatives=tuple((c.action, c.score) for c in candidates),
-        note=choice.justification,
-    )
+    return replace_step(tasks, best, rest, tuple((c.action, c.score) for c in candidates),
+                        choice.justification)
+
+
+def replace_step(
+    tasks: Sequence[Task],
+    best: Task,
+    rest: Sequence[Task],
+    alternatives: tuple[Any, ...],
+    note: str,
+) -> Repair:
+    """The repair that puts ``best`` in place of the blocked step, ``rest`` after it.
+
+    Choosing the blocked step itself (possible only when it breaks a soft directive or a
+    look further ahead found the trouble) keeps the task list unchanged: the agent then
+    goes ahead with it, and the engine records the note (an ``unchanged`` event).
+    """
+    if tasks and best == tasks[0]:
+        return Repair(list(tasks), alternatives=alternatives, note=note)
+    return Repair([best, *rest], replacement=best, alternatives=alternatives, note=note)
 
 
 def steer_around(
@@ -243,7 +260,7 @@ def steer_around(
     clean = [(task, after) for task, after, breaks in options if not breaks]
     if not clean:
         return resolve_conflict(
-            domain, options, lambda after: manhattan(after.cells[agent], target), rest
+            domain, options, lambda after: manhattan(after.cells[agent], target), tasks, rest
         )
     scored = [(task, manhattan(after.cells[agent], target)) for task, after in clean]
     if lookahead <= 1:
@@ -254,12 +271,7 @@ def steer_around(
         k = min(range(len(scored)), key=lambda i: (-depths[i], scored[i][1]))
         best, distance = scored[k]
         note = _why_ahead(best, distance, depths[k], lookahead, goal)
-    return Repair(
-        [best, *rest],
-        replacement=best,
-        alternatives=tuple(scored),
-        note=note,
-    )
+    return replace_step(tasks, best, rest, tuple(scored), note)
 
 
 def _distance(scored: tuple[Task, int]) -> int:

@@ -164,20 +164,22 @@ def plan_around(
         conflicted = [option for option in options if option[2]]
         if conflicted and not all(d.hard for d in domain.directives):
             return resolve_conflict(
-                domain, conflicted, lambda after: manhattan(after.cells[agent], target), rest
+                domain, conflicted, lambda after: manhattan(after.cells[agent], target),
+                tasks, rest,
             )
         return Abandon(_boxed_in(board, target, goal, hazard))
     best, after, steps = min(feasible, key=lambda f: f[2])  # min keeps the first of ties
     cell = after.cells[agent]
     path = [(move, agent) for move in until_clear(board, cell, descend(dist, cell), target)]
-    new_tasks = [best, *path, *rest]
-    blocked = tasks[0] if tasks else None
-    return Repair(
-        new_tasks,
-        replacement=None if best == blocked else best,
-        alternatives=tuple((task, d + 1) for task, _, d in feasible),
-        note=_why(steps + 1, path, goal),
-    )
+    alternatives = tuple((task, d + 1) for task, _, d in feasible)
+    note = _why(steps + 1, path, goal)
+    if tasks and best == tasks[0]:
+        # The blocked step is on a shortest safe path (the trouble lay further ahead):
+        # keep it, and spell out the rest of the path if reach cannot take over yet.
+        if not path:
+            return Repair(list(tasks), alternatives=alternatives, note=note)
+        return Repair([best, *path, *rest], alternatives=alternatives, note=note)
+    return Repair([best, *path, *rest], replacement=best, alternatives=alternatives, note=note)
 
 
 def _boxed_in(board: Board, target: Cell, goal: int, hazard: str) -> str:
