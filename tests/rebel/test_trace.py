@@ -35,3 +35,10 @@ def test_a_record_without_a_type_is_refused(tmp_path):
 def test_a_missing_trace_is_a_clear_error(tmp_path):
     with pytest.raises(TraceError, match="cannot read trace"):
         read_trace(tmp_path / "nope.jsonl")
+
+
+def test_a_trace_that_is_not_utf8_names_the_line(tmp_path):
+    path = tmp_path / "t.jsonl"
+    path.write_bytes(b'{"type": "episode"}\n\xff\xfe\n')
+    with pytest.raises(TraceError, match=r"t.jsonl, line 2: not UTF-8 text"):
+        read_trace(path)

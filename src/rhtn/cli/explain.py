@@ -12,12 +12,11 @@ format is refused with its file, line and what is wrong (exit status 2).
 from __future__ import annotations
 
 import argparse
-import json
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from rhtn.rebel.trace import TraceError
+from rhtn.rebel.trace import TraceError, iter_numbered
 
 HELP = "Explain an episode trace: each refusal and repair, tick by tick, as one sentence."
 
@@ -79,29 +78,16 @@ _EPISODE_KEYS = ("type", "domain", "agent", "p", "seed", "ticks")
 
 
 def _records(path: Path) -> Iterator[tuple[int, dict[str, Any]]]:
-    """The trace's records with their line numbers; TraceError on a line that is no record."""
-    try:
-        handle = path.open(encoding="utf-8")
-    except OSError as err:
-        raise TraceError(f"cannot read trace {path}: {err.strerror}") from None
+    """The trace's records with their line numbers, the 'episode' record first."""
     seen = False
-    with handle:
-        for number, line in enumerate(handle, 1):
-            if not line.strip():
-                continue
-            try:
-                record = json.loads(line)
-            except json.JSONDecodeError as err:
-                _fail(path, number, f"not valid JSON ({err.msg} at column {err.colno})")
-            if not isinstance(record, dict) or not isinstance(record.get("type"), str):
-                _fail(path, number, "a trace record is a JSON object with a string 'type' field")
-            if not seen and record["type"] != "episode":
-                _fail(
-                    path, number,
-                    f"the first record must be the 'episode' record, not {record['type']!r}",
-                )
-            seen = True
-            yield number, record
+    for number, record in iter_numbered(path):
+        if not seen and record["type"] != "episode":
+            _fail(
+                path, number,
+                f"the first record must be the 'episode' record, not {record['type']!r}",
+            )
+        seen = True
+        yield number, record
     if not seen:
         raise TraceError(f"{path}: empty trace: no 'episode' record")
 

@@ -71,27 +71,47 @@ def read_trace(path: str | Path) -> list[dict[str, Any]]:
 
 def iter_trace(path: str | Path) -> Iterator[dict[str, Any]]:
     """Yield the records of a JSON Lines trace one by one (blank lines are skipped)."""
+    for _, record in iter_numbered(path):
+        yield record
+
+
+def iter_numbered(path: str | Path) -> Iterator[tuple[int, dict[str, Any]]]:
+    """Yield ``(line number, record)`` for every record of a JSON Lines trace.
+
+    Raises :class:`TraceError` naming the file and the line for anything that is not a
+    JSON object with a string ``"type"``, and for a file that is not UTF-8 text.
+    """
     path = Path(path)
     try:
         handle = path.open(encoding="utf-8")
     except OSError as err:
         raise TraceError(f"cannot read trace {path}: {err.strerror}") from None
     with handle:
-        for number, line in enumerate(handle, 1):
-            if not line.strip():
-                continue
-            try:
-                record = json.loads(line)
-            except json.JSONDecodeError as err:
-                raise TraceError(
-                    f"{path}, line {number}: not valid JSON ({err.msg} at column {err.colno})"
-                ) from None
-            if not isinstance(record, dict) or not isinstance(record.get("type"), str):
-                raise TraceError(
-                    f"{path}, line {number}: a trace record is a JSON object with a string "
-                    f"'type' field"
-                )
-            yield record
+        number = 0
+        try:
+            for number, line in enumerate(handle, 1):
+                if not line.strip():
+                    continue
+                yield number, _parse_line(path, number, line)
+        except UnicodeDecodeError as err:
+            raise TraceError(
+                f"{path}, line {number + 1}: not UTF-8 text ({err.reason})"
+            ) from None
+
+
+def _parse_line(path: Path, number: int, line: str) -> dict[str, Any]:
+    try:
+        record = json.loads(line)
+    except json.JSONDecodeError as err:
+        raise TraceError(
+            f"{path}, line {number}: not valid JSON ({err.msg} at column {err.colno})"
+        ) from None
+    if not isinstance(record, dict) or not isinstance(record.get("type"), str):
+        raise TraceError(
+            f"{path}, line {number}: a trace record is a JSON object with a string "
+            f"'type' field"
+        )
+    return record
 
 
 def _jsonable(value: Any) -> Any:

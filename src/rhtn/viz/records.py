@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NoReturn
 
-from rhtn.rebel.trace import TraceError
+from rhtn.rebel.trace import TraceError, iter_numbered
 
 AGENT_STATUSES = ("active", "reached", "abandoned", "stopped", "dead")
 DECISION_STATUSES = ("acted", "idle", "abandoned", "failed")
@@ -82,24 +82,9 @@ def load_trace(path: str | Path) -> EpisodeTrace:
     Raises :class:`~rhtn.rebel.trace.TraceError` naming the file, the line and the field
     that is wrong.
     """
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise TraceError(f"cannot read trace {path}: {err.strerror}") from None
-    except UnicodeDecodeError as err:
-        raise TraceError(f"{path}: not UTF-8 text ({err.reason} at byte {err.start})") from None
     records: list[dict[str, Any]] = []
     lines: list[int] = []
-    for number, line in enumerate(text.splitlines(), 1):
-        if not line.strip():
-            continue
-        try:
-            record = json.loads(line)
-        except json.JSONDecodeError as err:
-            raise TraceError(
-                f"{path}, line {number}: not valid JSON ({err.msg} at column {err.colno})"
-            ) from None
+    for number, record in iter_numbered(path):
         records.append(record)
         lines.append(number)
     return check_records(records, source=str(path), lines=lines)
