@@ -83,20 +83,19 @@ def iter_numbered(path: str | Path) -> Iterator[tuple[int, dict[str, Any]]]:
     """
     path = Path(path)
     try:
-        handle = path.open(encoding="utf-8")
+        handle = path.open("rb")  # bytes, so a bad encoding is pinned to its line
     except OSError as err:
         raise TraceError(f"cannot read trace {path}: {err.strerror}") from None
     with handle:
-        number = 0
-        try:
-            for number, line in enumerate(handle, 1):
-                if not line.strip():
-                    continue
+        for number, raw in enumerate(handle, 1):
+            try:
+                line = raw.decode("utf-8")
+            except UnicodeDecodeError as err:
+                raise TraceError(
+                    f"{path}, line {number}: not UTF-8 text ({err.reason})"
+                ) from None
+            if line.strip():
                 yield number, _parse_line(path, number, line)
-        except UnicodeDecodeError as err:
-            raise TraceError(
-                f"{path}, line {number + 1}: not UTF-8 text ({err.reason})"
-            ) from None
 
 
 def _parse_line(path: Path, number: int, line: str) -> dict[str, Any]:
