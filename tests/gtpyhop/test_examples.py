@@ -254,3 +254,49 @@ def test_random_blocks_problems_plan_as_gtpyhop_2_0_2_plans_them(example, pose):
     finally:
         gtpyhop_main._current_seek_plan, gtpyhop_main.verbose = strategy, verbose
         gtpyhop_main.current_domain = current
+
+
+# gtpyhop-examples' IPC-2020 total-order translations (Blocksworld-GTOHP, Childsnack)
+# put a ('nop',) action in many methods. It changes nothing, so GTPyhop 2.0.2 drops it
+# from every plan, and GTPyhop 1.0 and rhtn keep it: their plans are GTPyhop 2.0.2's with
+# the nops in place, every one of the problems below.
+IPC_DOMAINS = {"Blocksworld-GTOHP": ("on", 21), "Childsnack": ("served", 15)}
+
+
+@pytest.mark.parametrize("name", list(IPC_DOMAINS))
+def test_ipc_2020_problems_plan_as_gtpyhop_2_0_2_with_its_nops_kept(name):
+    attribute, up_to = IPC_DOMAINS[name]
+    package = f"gtpyhop.examples.ipc-2020-total-order.{name}"
+    with contextlib.redirect_stdout(io.StringIO()):
+        theirs = importlib.import_module(package)
+        ours = rg.import_unchanged(package)
+    strategy, verbose = gtpyhop_main._current_seek_plan, gtpyhop_main.verbose
+    current = gtpyhop.get_current_domain()
+    limit = sys.getrecursionlimit()
+    compared = 0
+    try:
+        sys.setrecursionlimit(max(limit, 20_000))
+        gtpyhop_main.verbose = 0
+        gtpyhop.set_current_domain(theirs.the_domain)
+        with contextlib.redirect_stdout(io.StringIO()):
+            gtpyhop.set_recursive_planning(True)
+        their_problems, our_problems = theirs.get_problems(), ours.get_problems()
+        for problem in sorted(their_problems):
+            if int("".join(c for c in problem if c.isdigit())) > up_to:
+                continue
+            their_state, their_goal, _ = their_problems[problem]
+            our_state, our_goal, _ = our_problems[problem]
+            their_mg, our_mg = gtpyhop.Multigoal(problem), rg.Multigoal(problem)
+            setattr(their_mg, attribute, their_goal)
+            setattr(our_mg, attribute, our_goal)
+            reference = gtpyhop.find_plan(their_state, [their_mg])
+            plan = rg.find_plan(our_state, [our_mg], domain=ours.the_domain)
+            assert reference and plan, problem
+            assert _drop_unchanging(plan, our_state, ours.the_domain) == reference, problem
+            assert [a for a in plan if a != ("nop",)] == reference, problem
+            compared += 1
+    finally:
+        sys.setrecursionlimit(limit)
+        gtpyhop_main._current_seek_plan, gtpyhop_main.verbose = strategy, verbose
+        gtpyhop_main.current_domain = current
+    assert compared >= 9

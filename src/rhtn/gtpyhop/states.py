@@ -92,7 +92,10 @@ def _copy(value: Any, memo: dict[int, Any]) -> Any:
         out.extend(item if type(item) in _ATOMS else _copy(item, memo) for item in value)
         return out
     if kind is set and _ATOMS.issuperset(map(type, value)):
-        out = value.copy()
+        # Rebuilt from a list, as copy.deepcopy does, not with set.copy(): the two can
+        # lay the hash table out differently, and domains that iterate over a set (the
+        # IPC Childsnack translation does) would then plan differently from GTPyhop.
+        out = set(list(value))
         memo[id(value)] = out
         return out
     if kind is tuple:
