@@ -341,3 +341,78 @@ def test_a_monster_episode_without_refusals_says_so(browser, pages):
     rows = [r.text for r in browser.find_elements("css selector", "#measures tbody tr")]
     assert "gold 5 5" in rows
     assert console_errors(browser) == []
+
+
+# Beyond the paper: a wait, a move kept on purpose, and a stop, played on drawn maps.
+COVERED_GOAL = """
+S0 .  .  .  .  .
+.  .  .  .  .  .
+.  .  .  .  .  .
+.  .  .  #a #  .
+.  .  .  #  #  .
+.  .  .  .  .  .
+"""
+RED_WALL = """
+.  .  .  .  .  .  .
+.  .  .  S0 .  .  .
+#  #  #  #  #  #  .
+.  .  .  a  .  .  .
+"""
+
+
+def played_page(folder, name, picture, agent, **settings):
+    from rhtn.worlds import from_ascii, play
+
+    world = from_ascii("oreschu", picture, **settings)
+    path = folder / f"{name}.html"
+    write_replay(play(world, agent, record=True)["records"], path)
+    return path
+
+
+def test_a_wait_shows_as_a_pause_sign_and_a_kept_move_as_the_move_taken(browser,
+                                                                        tmp_path_factory):
+    folder = tmp_path_factory.mktemp("beyond")
+    page = played_page(folder, "wait", COVERED_GOAL, "adaptive-wait", p=1e-9)
+    open_page(browser, page)
+    first_wait = next(i for i in browser.find_elements("css selector", "#events li")
+                      if "stay(0)" in i.text)
+    first_wait.find_element("css selector", "button").click()
+    assert "taken instead\nstay(0): it waits" in text_of(browser, "#explain-details")
+    assert "green pause sign: it waits" in text_of(browser, "#view-note")
+    c = state(browser, "cellPx")
+    r = c / 2 - max(1.5, c / 12)
+    h = max(7, r * 1.15)
+    w = max(2, h / 3.5)
+    gap = r + max(3, c / 7) + 4
+    # Agent 0 waits on (2, 3); right was refused, so the sign stands on its left.
+    bar = (2.5 * c - gap - w * 2.8 + w / 2, 3.5 * c)
+    assert pixel(browser, *bar) == hex_to_rgb(PALETTE["chosen"])
+
+    page = played_page(folder, "kept", RED_WALL, "adaptive", zone_size=1, zone_gap=0,
+                       red_cost=3, energy=6, energy_directive=True)
+    open_page(browser, page)
+    kept = browser.find_elements("css selector", "#events li")[0]
+    assert "unchanged" in kept.text and "breaks only soft red_zone" in kept.text
+    kept.find_element("css selector", "button").click()
+    assert "went ahead with\ndown(0)" in text_of(browser, "#explain-details")
+    head = (3.5 * c, 2.5 * c - max(6, c * 0.28) * 0.5)  # the green arrow's tip into (3, 2)
+    assert pixel(browser, *head) == hex_to_rgb(PALETTE["chosen"])
+    assert console_errors(browser) == []
+
+
+def test_a_boxed_in_stop_is_tagged_stopped(browser, tmp_path_factory):
+    room = """
+    .  .  .  .  .  .
+    .  #  #  #  .  .
+    .  #  S0 #  .  .
+    .  #  .  #  .  a
+    .  #  #  #  .  .
+    """
+    page = played_page(tmp_path_factory.mktemp("room"), "room", room, "adaptive-plan",
+                       zone_size=1, zone_gap=0)
+    open_page(browser, page)
+    (stop,) = browser.find_elements("css selector", "#events li")
+    assert text_of(browser, "#events li .tag") == "stopped"
+    stop.find_element("css selector", "button").click()
+    assert "boxed in: no safe path to pink; it stops" in text_of(browser, "#explain-text")
+    assert console_errors(browser) == []

@@ -59,7 +59,8 @@ def test_when_only_hard_directives_remain_it_stops_and_says_why():
     assert world.status[0] == "stopped" and result["penalty"] == 0
     (decision,) = result["decisions"]
     (event,) = decision.events
-    assert (event.kind, event.directive, event.witness) == ("immediate", "energy", (5, 6))
+    assert (event.kind, event.directive, event.witness) == ("immediate", "energy",
+                                                             {"left": 5, "needed": 6})
     assert decision.sentence(world.domain.format_task) == (
         "agent 0 stopped before down(0): it has 5 points left, short of the 6 it needs to "
         "reach its destination (immediate D-discrepancy); abandoned its task: only hard "
@@ -104,7 +105,8 @@ def test_the_cost_map_prices_red_steps_and_the_rule_compares_points_with_it():
     assert cost[1][3] == 6 and cost[1][6] == 5 and cost[0][0] == 10
     rule = EnergyRule(costs)
     state = EnergyState(world.board, ((3, 1),), (0,), (5,), costs)
-    assert rule(state, 0) == (5, 6) and rule(state.moved(0, (4, 1)), 0) == (4, 7)
+    assert rule(state, 0) == {"left": 5, "needed": 6}
+    assert rule(state.moved(0, (4, 1)), 0) == {"left": 4, "needed": 7}
     assert rule(world.state, 0) is None  # a state without points has nothing to check
 
 

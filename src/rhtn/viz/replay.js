@@ -421,10 +421,52 @@
     const disc = { x: (me.cell[0] + 0.5) * cell, y: (me.cell[1] + 0.5) * cell, r: cell / 2 - Math.max(1.5, cell / 12) };
     drawDisc(me, disc);
     if (state.index === entry.at) {
-      arrow(me.cell, disc, entry.event.action[0], palette.rejected, true);
-      if (entry.event.replacement) arrow(me.cell, disc, entry.event.replacement[0], palette.chosen, false);
+      const event = entry.event;
+      if (wentAhead(event)) {
+        // The repair kept the move (a soft directive broken on purpose, or trouble seen
+        // further ahead) or a user overrode the directive: the move was taken.
+        arrow(me.cell, disc, event.action[0], palette.chosen, false);
+      } else {
+        arrow(me.cell, disc, event.action[0], palette.rejected, true);
+      }
+      if (event.replacement && event.replacement[0] === "stay") waitMark(disc, MOVES[event.action[0]]);
+      else if (event.replacement) arrow(me.cell, disc, event.replacement[0], palette.chosen, false);
     }
     ring(disc.x, disc.y, disc.r);
+  }
+
+  // A wait (the move taken is "stay"): a pause sign in the move-taken colour beside the
+  // disc, on the side away from the refused move (``away``, its delta) so the two never meet.
+  function waitMark(disc, away) {
+    const h = Math.max(7, disc.r * 1.15);
+    const w = Math.max(2, h / 3.5);
+    const span = w * 2.8;
+    const gap = disc.r + Math.max(3, cell / 7) + 4;
+    const d = away || [1, 0];
+    let x = disc.x - d[0] * (gap + span / 2) - span / 2;
+    let y = disc.y - d[1] * (gap + h / 2) - h / 2;
+    x = Math.max(1, Math.min(x, episode.width * cell - span - 1));
+    y = Math.max(1, Math.min(y, episode.height * cell - h - 1));
+    ctx.save();
+    ctx.fillStyle = palette.chosen;
+    ctx.fillRect(x, y, w, h);
+    ctx.fillRect(x + w * 1.8, y, w, h);
+    ctx.restore();
+  }
+
+  function wentAhead(event) {
+    return event.response === "unchanged" || event.response === "overridden";
+  }
+
+  // An abandonment that stops the agent for good (boxed in, or only hard directives left):
+  // the worlds end such notes with "; it stops" (rhtn.worlds.navigation.is_stop).
+  function stops(event) {
+    return event.response === "abandoned" && typeof event.note === "string"
+      && (event.note === "no safe move: boxed in" || event.note.endsWith("; it stops"));
+  }
+
+  function responseLabel(event) {
+    return stops(event) ? "stopped" : event.response;
   }
 
   function draw() {
@@ -510,7 +552,7 @@
       const head = el("span", null, "event-head");
       head.appendChild(el("b", "tick " + tickOf(entry)));
       head.appendChild(document.createTextNode(" · " + agentLabel(entry.agent) + " · " + entry.event.kind));
-      head.appendChild(el("span", entry.event.response, "tag " + entry.event.response));
+      head.appendChild(el("span", responseLabel(entry.event), "tag " + responseLabel(entry.event)));
       button.appendChild(head);
       button.appendChild(el("span", entry.decision.sentence, "event-sentence"));
       button.addEventListener("click", function () { select(entry); });
@@ -591,8 +633,13 @@
     const note = document.getElementById("view-note");
     const entry = state.selected;
     if (entry && entry.at === state.index) {
+      const event = entry.event;
+      let how = "the refused move is the red dashed line ending in a cross, the move taken the green arrow";
+      if (wentAhead(event)) how = "the green arrow is the move it went ahead with";
+      if (event.replacement && event.replacement[0] === "stay") how = "the refused move is the red dashed line ending in a cross; the green pause sign: it waits";
+      else if (stops(event)) how = "the refused move is the red dashed line ending in a cross; no safe way on was left, so it stopped";
       note.textContent = "The map shows the state " + agentLabel(entry.agent) + " saw when it decided in tick "
-        + tickOf(entry) + ": the refused move is the red dashed line ending in a cross, the move taken the green arrow.";
+        + tickOf(entry) + ": " + how + ".";
       note.hidden = false;
     } else {
       note.hidden = true;
@@ -625,9 +672,13 @@
     if (Number.isInteger(event.depth) && event.depth > 1) { // an agent that looks ahead
       row("ahead", event.depth + " actions ahead" + (event.trigger ? ", at " + formatTask(event.trigger) : ""));
     }
-    row("refused", formatTask(event.action), "move-rejected");
-    row("response", event.response);
-    if (event.replacement) row("taken instead", formatTask(event.replacement), "move-chosen");
+    if (wentAhead(event)) row("went ahead with", formatTask(event.action), "move-chosen");
+    else row("refused", formatTask(event.action), "move-rejected");
+    row("response", responseLabel(event));
+    if (event.replacement) {
+      const waits = event.replacement[0] === "stay";
+      row("taken instead", formatTask(event.replacement) + (waits ? ": it waits" : ""), "move-chosen");
+    }
     row("note", event.note);
     row("overridden by", event.overridden_by);
     details.hidden = false;

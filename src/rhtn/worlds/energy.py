@@ -123,7 +123,8 @@ class EnergyRule:
     """The ``energy`` directive's predicate, with the cost maps it has computed.
 
     ``rule(state, agent)`` is falsy when ``agent`` has the points to reach its
-    destination from where it stands, else the witness ``(points left, points needed)``.
+    destination from where it stands, else the witness ``{"left": points left,
+    "needed": points needed}`` (a mapping, so no reader takes it for a cell).
     One rule belongs to one domain; its cache holds at most :data:`CACHE_SIZE` maps.
     """
 
@@ -141,7 +142,7 @@ class EnergyRule:
             cost = self._maps[key] = cost_map(board, goal, self.costs)
         return cost[cell[1]][cell[0]]
 
-    def __call__(self, state: Any, agent: int) -> tuple[int, int] | None:
+    def __call__(self, state: Any, agent: int) -> dict[str, int] | None:
         energy = getattr(state, "energy", None)
         if energy is None:
             return None
@@ -150,12 +151,12 @@ class EnergyRule:
             return None
         need = self.needed(state.board, state.cells[agent], goal)
         left = energy[agent]
-        return (left, need) if left < need else None
+        return {"left": left, "needed": need} if left < need else None
 
 
 def explain_energy(witness: Any, projected: bool) -> str:
-    """The phrase for a violation: ``"it would have 5 points left, 7 short of ..."``."""
-    left, need = witness
+    """The phrase for a violation: ``"it would have 5 points left, short of the 7 ..."``."""
+    left, need = witness["left"], witness["needed"]
     verb = "would have" if projected else "has"
     return (
         f"it {verb} {left} point{'' if left == 1 else 's'} left, short of the {need} it "

@@ -197,5 +197,18 @@ def _why(steps: int, path: Sequence[Task], goal: int) -> str:
     where = f"on a shortest safe path to {goal_name(goal)} ({steps} step{plural})"
     if not path:
         return where
-    spelled = ", ".join(format_task(step) for step in path)
-    return f"{where}; then {spelled}, from where reach's own route is clear"
+    return f"{where}; then {_runs(path)}, from where reach's own route is clear"
+
+
+def _runs(path: Sequence[Task]) -> str:
+    """``"up(0), 4 x right(0)"``: the steps, runs of three or more counted."""
+    parts: list[str] = []
+    i = 0
+    while i < len(path):
+        j = i
+        while j < len(path) and path[j] == path[i]:
+            j += 1
+        step = format_task(path[i])
+        parts.append(f"{j - i} x {step}" if j - i >= 3 else ", ".join([step] * (j - i)))
+        i = j
+    return ", ".join(parts)
