@@ -24,8 +24,15 @@ FIGURE_DPI = 100
 FIGURES_DIR = "figures"
 
 # Fixed colours, so an agent looks the same in every figure.
-_COLOURS = {"compliant": "#d62728", "nonadaptive": "#7f7f7f", "adaptive": "#2ca02c"}
-_MARKERS = {"compliant": "o", "nonadaptive": "s", "adaptive": "^"}
+_COLOURS = {
+    "compliant": "#d62728",
+    "nonadaptive": "#7f7f7f",
+    "adaptive": "#2ca02c",
+    "adaptive-plan": "#1f77b4",
+    "adaptive-wait": "#9467bd",
+}
+_MARKERS = {"compliant": "o", "nonadaptive": "s", "adaptive": "^", "adaptive-plan": "D",
+            "adaptive-wait": "v"}
 # Nonadaptive and Adaptive often share a line at 0 (discrepancies, deaths): Nonadaptive
 # is drawn dashed and on top, so both stay visible.
 _STYLES = {"nonadaptive": "--"}
@@ -43,11 +50,12 @@ def _agent_order(agents: set[str]) -> list[str]:
     return [a for a in PAPER_AGENTS if a in agents] + sorted(agents - set(PAPER_AGENTS))
 
 
-def plot_figures(cells: Sequence[Cell], out_dir: str | Path) -> list[Path]:
+def plot_figures(cells: Sequence[Cell], out_dir: str | Path, subtitle: str = "") -> list[Path]:
     """Draw one PNG per (world, measure) present in ``cells`` into ``out_dir``.
 
     Returns the paths written, in the paper's order (world by world, measures in the
-    order of :data:`rhtn.lab.measures.WORLD_MEASURES`).
+    order of :data:`rhtn.lab.measures.WORLD_MEASURES`). ``subtitle`` (e.g. ``"wind q =
+    0.1"``) is added to every title, for figures of a configuration beyond the paper's.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -91,8 +99,10 @@ def plot_figures(cells: Sequence[Cell], out_dir: str | Path) -> list[Path]:
             respawning = _WHAT_RESPAWNS.get(world, "obstacles")
             axes.set_xlabel(f"respawn probability p of the {respawning} (per tick)")
             axes.set_ylabel(measure_label(world, measure))
+            where = f", {subtitle}" if subtitle else ""
             axes.set_title(
-                f"{world_title(world)}: {measure_label(world, measure)} (mean and 95% CI)"
+                f"{world_title(world)}{where}: {measure_label(world, measure)} "
+                f"(mean and 95% CI)"
             )
             axes.set_ylim(bottom=min(0.0, axes.get_ylim()[0]))
             axes.grid(True, alpha=0.3)

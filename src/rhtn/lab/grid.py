@@ -128,10 +128,11 @@ def _names(text: str, what: str, flag: str, known: Sequence[str]) -> tuple[str, 
 
 
 def parse_agents(text: str) -> tuple[str, ...]:
-    """Parse ``--agents``: comma-separated agent variants (compliant, nonadaptive, adaptive)."""
-    from rhtn.rebel.policies import POLICIES
+    """Parse ``--agents``: comma-separated agent variants (compliant, nonadaptive, adaptive,
+    and beyond the paper adaptive-plan, adaptive-wait: :mod:`rhtn.worlds.variants`)."""
+    from rhtn.worlds.variants import VARIANTS
 
-    return _names(text, "agent", "--agents", tuple(POLICIES))
+    return _names(text, "agent", "--agents", tuple(VARIANTS))
 
 
 def parse_worlds(text: str, available: Sequence[str] | None = None) -> tuple[str, ...]:

@@ -238,6 +238,11 @@ def write_report(directory: str | Path) -> ReportFiles:
         "",
         *_results_tables(cells),
     ]
+    from rhtn.lab.extended import extended_section
+
+    extra = extended_section(directory, figures_dir=FIGURES_DIR)
+    if extra:
+        lines += ["", *extra]
     report = directory / REPORT_FILE
     report.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
     return ReportFiles(report, summary, tuple(figures), tuple(verdicts))

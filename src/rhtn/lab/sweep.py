@@ -35,24 +35,46 @@ class SweepResult:
     seconds: float
 
 
+#: Options of the agents rather than of the world: passed to the episode function beside
+#: the world's settings, and hashed with them, so that rows of different agent options
+#: never share a configuration hash.
+AGENT_OPTIONS: tuple[str, ...] = ("lookahead",)
+
+
 def world_configs(
     worlds: tuple[str, ...], overrides: Mapping[str, Mapping[str, Any]] | None = None
 ) -> dict[str, tuple[str, dict[str, Any]]]:
     """world -> (config hash, settings) from :func:`rhtn.worlds.make_config`.
 
-    ``p`` is left out of both: it is what a sweep varies, recorded in every row.
+    ``p`` is left out of both: it is what a sweep varies, recorded in every row. Agent
+    options (:data:`AGENT_OPTIONS`, e.g. ``lookahead``) are recorded under
+    ``agent_options`` and change the hash; without them the hash is the world
+    configuration's own.
     """
+    import hashlib
+    import json
+
     from rhtn.worlds import make_config
+    from rhtn.worlds.strategies import Strategy
 
     overrides = overrides or {}
     out = {}
     for world in worlds:
-        if "p" in overrides.get(world, {}):
+        given = dict(overrides.get(world, {}))
+        if "p" in given:
             raise ConfigError(f"{world}: p is swept (--p), it cannot be a fixed setting")
-        config = make_config(world, **overrides.get(world, {}))
+        options = {name: given.pop(name) for name in AGENT_OPTIONS if name in given}
+        if "lookahead" in options:
+            Strategy(lookahead=options["lookahead"])  # a bad lookahead fails before any run
+        config = make_config(world, **given)
         settings = config.to_dict()
         settings.pop("p", None)
-        out[world] = (config.config_hash(), settings)
+        config_hash = config.config_hash()
+        if options:
+            settings["agent_options"] = options
+            text = json.dumps({"world": config_hash, "agents": options}, sort_keys=True)
+            config_hash = hashlib.sha256(text.encode()).hexdigest()
+        out[world] = (config_hash, settings)
     return out
 
 
