@@ -32,3 +32,27 @@ def test_reproduce_sweeps_the_paper_grid_then_writes_figures_and_report(
     # a second run finds every episode stored
     assert main(["reproduce", "--out", str(out), "--backend", "serial", "--seed", "4"]) == 0
     assert "0 run now, 36 already stored" in capsys.readouterr().out
+
+
+def test_reproduce_extended_adds_the_arms_beyond_the_paper_to_the_report(
+    tmp_path, capsys, monkeypatch
+):
+    from rhtn.lab import extended
+
+    def small_paper_grid(base_seed=0):
+        return Grid(("oreschu", "monster"), PAPER_AGENTS, (0.0, 0.5), 2, base_seed)
+
+    def small_arm_grid(arm, base_seed=0):
+        return Grid(("oreschu", "monster"), arm.agents, (0.0, 0.5), 2, base_seed)
+
+    monkeypatch.setattr(grid_module, "paper_grid", small_paper_grid)
+    monkeypatch.setattr(extended, "arm_grid", small_arm_grid)
+    out = tmp_path / "results"
+    assert main(["reproduce", "--out", str(out), "--backend", "serial", "--extended"]) == 0
+    printed = capsys.readouterr().out
+    assert "base: 40 episodes" in printed and "wind-0.1: 40 episodes" in printed
+    assert (out / "extended" / "timing.json").exists()
+    text = (out / "REPORT.md").read_text()
+    assert "## Beyond the paper" in text and "| lookahead 3 | adaptive-wait |" in text
+    assert "figures/extended-base/oreschu_goals.png" in text
+    assert len(list((out / "figures").glob("*.png"))) == 7  # the paper's figures unchanged

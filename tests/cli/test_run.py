@@ -88,3 +88,31 @@ def test_bad_arguments_exit_2_with_one_line(argv, message):
     assert proc.stdout == ""
     assert proc.stderr.count("\n") == 1 and message in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_the_variants_and_options_beyond_the_paper_reach_the_episode(capsys):
+    argv = ["run", "oreschu", "--agent", "adaptive-wait", "--p", "0.2", "--seed", "1",
+            "--lookahead", "2", "--patience", "5", "--wind", "0.1", "--gap", "0", "--json"]
+    assert main(argv) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed == run_episode("oreschu", "adaptive-wait", 0.2, 1, lookahead=2,
+                                  patience=5, wind=0.1, zone_gap=0)
+    assert main(["run", "oreschu", "--energy-directive", "--seed", "1", "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed == run_episode("oreschu", "adaptive", 0.0, 1, energy_directive=True)
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["run", "oreschu", "--lookahead", "0"], "lookahead must be a whole number >= 1, not 0"),
+        (["run", "oreschu", "--wind", "1.5"], "wind must be a probability from 0 to 1"),
+        (["run", "oreschu", "--gap", "-1"], "gap must be a whole number >= 0"),
+        (["run", "oreschu", "--patience", "3"], "patience is an option of adaptive-wait"),
+        (["run", "monster", "--energy-directive"], "--energy-directive is an O-RESCHU option"),
+    ],
+)
+def test_bad_options_beyond_the_paper_exit_2_with_one_line(argv, message, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err

@@ -131,3 +131,24 @@ def test_a_sweep_killed_mid_run_resumes_to_the_same_complete_results(tmp_path, b
     db.close()
     with ResultsStore.open(killed) as a, ResultsStore.open(tmp_path / "clean") as b:
         assert a.rows() == b.rows()
+
+
+def test_options_beyond_the_paper_get_their_own_configuration_hash(tmp_path, capsys):
+    base = ["sweep", "--world", "oreschu", "--agents", "adaptive-plan,adaptive-wait",
+            "--episodes", "2", "--p", "0,0.5", "--backend", "serial"]
+    assert main([*base, "--out", str(tmp_path / "a")]) == 0
+    assert main([*base, "--lookahead", "3", "--wind", "0.1", "--gap", "0",
+                 "--out", str(tmp_path / "b")]) == 0
+    capsys.readouterr()
+    with ResultsStore.open(tmp_path / "a") as store:
+        plain_hash, plain = store.world_configs()["oreschu"]
+        agents = {r["agent"] for r in store.rows()}
+    with ResultsStore.open(tmp_path / "b") as store:
+        other_hash, other = store.world_configs()["oreschu"]
+    assert agents == {"adaptive-plan", "adaptive-wait"}
+    assert plain_hash != other_hash
+    assert other["agent_options"] == {"lookahead": 3} and other["wind"] == 0.1
+    assert other["zone_gap"] == 0 and "agent_options" not in plain
+    # Mixing them into one results file is refused, naming what differs.
+    assert main([*base, "--lookahead", "3", "--out", str(tmp_path / "a")]) == 2
+    assert "differing settings: agent_options" in capsys.readouterr().err

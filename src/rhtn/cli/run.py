@@ -3,6 +3,7 @@
     rhtn run oreschu --agent adaptive --p 0.2 --seed 7
     rhtn run monster --agent compliant --seed 3 --json --trace episode.jsonl
     rhtn run oreschu --ascii --set energy=50 --set zones=5
+    rhtn run oreschu --agent adaptive-plan --lookahead 3 --wind 0.1 --gap 0
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from rhtn.errors import ConfigError, RhtnError
 HELP = "Play one episode of a world with an agent variant and print its measures."
 
 WORLD_NAMES = ("oreschu", "monster")
-AGENT_NAMES = ("compliant", "nonadaptive", "adaptive")
+AGENT_NAMES = ("compliant", "nonadaptive", "adaptive", "adaptive-plan", "adaptive-wait")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -24,6 +25,27 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("world", choices=WORLD_NAMES, help="the task domain")
     parser.add_argument(
         "--agent", default="adaptive", choices=AGENT_NAMES, help="the agent variant"
+    )
+    parser.add_argument(
+        "--lookahead", type=int, default=1, metavar="N",
+        help="actions ahead the agents check for projected D-discrepancies (default 1)",
+    )
+    parser.add_argument(
+        "--patience", type=int, default=None, metavar="TICKS",
+        help="adaptive-wait: most ticks it waits beside a covered goal (default 20)",
+    )
+    parser.add_argument(
+        "--wind", type=float, default=None, metavar="Q",
+        help="probability that a step drifts one cell sideways (0-1; default 0)",
+    )
+    parser.add_argument(
+        "--gap", type=int, default=None, metavar="G",
+        help="least free cells between hazards (default 1; 0 lets them touch)",
+    )
+    parser.add_argument(
+        "--energy-directive", action="store_true",
+        help="oreschu: a hard 'keep enough energy to reach the destination' directive, "
+        "the red-zone one made soft",
     )
     parser.add_argument(
         "--p", type=float, default=0.0, help="probability a hazard respawns at each tick (0-1)"
@@ -54,8 +76,10 @@ def main(args: argparse.Namespace) -> int:
     settings = settings_from_text(args.world, args.set)
     if "p" in settings:
         raise ConfigError("--set p=...: give the respawn probability with --p")
+    settings.update(option_settings(args.world, args.wind, args.energy_directive))
     episode = Episode(
-        args.world, args.agent, args.p, args.seed, record=args.replay is not None, **settings
+        args.world, args.agent, args.p, args.seed, lookahead=args.lookahead,
+        patience=args.patience, gap=args.gap, record=args.replay is not None, **settings,
     )
 
     def draw(world: Any) -> None:
@@ -82,6 +106,18 @@ def main(args: argparse.Namespace) -> int:
     else:
         print(_table(result, episode))
     return 0
+
+
+def option_settings(world: str, wind: float | None, energy_directive: bool) -> dict[str, Any]:
+    """The world settings of ``--wind`` and ``--energy-directive`` (none when not given)."""
+    settings: dict[str, Any] = {}
+    if wind is not None:
+        settings["wind"] = wind
+    if energy_directive:
+        if world != "oreschu":
+            raise ConfigError("--energy-directive is an O-RESCHU option (points are its fuel)")
+        settings["energy_directive"] = True
+    return settings
 
 
 def _write_replay(records: list[dict[str, Any]], path: str) -> None:

@@ -53,7 +53,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--agents",
         default="compliant,nonadaptive,adaptive",
-        help="comma-separated agent variants (default: all three)",
+        help="comma-separated agent variants: compliant, nonadaptive, adaptive, "
+        "adaptive-plan, adaptive-wait (default: the paper's three)",
+    )
+    parser.add_argument(
+        "--lookahead", type=int, default=1, metavar="N",
+        help="actions ahead the agents check for projected D-discrepancies (default 1)",
+    )
+    parser.add_argument(
+        "--wind", type=float, default=0.0, metavar="Q",
+        help="probability that a step drifts one cell sideways (default 0)",
+    )
+    parser.add_argument(
+        "--gap", type=int, default=None, metavar="G",
+        help="least free cells between hazards (default 1; 0 lets them touch)",
     )
     parser.add_argument(
         "--p",
@@ -85,6 +98,24 @@ def describe(result: object) -> str:
     )
 
 
+def option_overrides(world: str, args: argparse.Namespace) -> dict[str, object]:
+    """The episode keywords of ``--lookahead``, ``--wind`` and ``--gap`` for ``world``.
+
+    Only options that differ from the paper's are passed, so a sweep without them keeps
+    the paper's configuration hash and can resume into the same results directory.
+    """
+    from rhtn.worlds.config import gap_setting
+
+    options: dict[str, object] = {}
+    if args.lookahead != 1:
+        options["lookahead"] = args.lookahead
+    if args.wind:
+        options["wind"] = args.wind
+    if args.gap is not None:
+        options.update(gap_setting(world, args.gap))
+    return options
+
+
 def main(args: argparse.Namespace) -> int:
     """Run the sweep; returns 0."""
     from rhtn.lab.grid import Grid, parse_agents, parse_probabilities, parse_worlds
@@ -104,6 +135,7 @@ def main(args: argparse.Namespace) -> int:
         workers=args.workers,
         ray_address=args.ray_address,
         chunk=args.chunk,
+        overrides={world: option_overrides(world, args) for world in grid.worlds},
     )
     print(describe(result))
     return 0

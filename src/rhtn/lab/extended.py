@@ -28,7 +28,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
@@ -97,18 +97,20 @@ def run_extended(
     base_seed: int = 0,
     *,
     arms: Sequence[Arm] = ARMS,
-    grid_of: Any = arm_grid,
+    grid_of: Callable[[Arm, int], Grid] | None = None,
     stream: IO[str] | None = None,
     **sweep_options: Any,
 ) -> list[Any]:
     """Sweep every arm into ``out/extended/<label>``; returns each arm's SweepResult.
 
-    ``grid_of(arm, base_seed)`` gives an arm's grid (the paper's grid by default);
+    ``grid_of(arm, base_seed)`` gives an arm's grid (default :func:`arm_grid`, the
+    paper's grid);
     ``sweep_options`` go to :func:`rhtn.lab.sweep.run_sweep` (backend, workers, ...).
     Resumable like any sweep: what is stored is not run again.
     """
     from rhtn.lab.sweep import run_sweep
 
+    grid_of = grid_of or arm_grid  # looked up now, so a test can put a small grid in
     results = []
     for arm in arms:
         grid = grid_of(arm, base_seed)
@@ -123,7 +125,7 @@ def time_decisions(
     base_seed: int = 0,
     *,
     arms: Sequence[Arm] = ARMS,
-    grid_of: Any = arm_grid,
+    grid_of: Callable[[Arm, int], Grid] | None = None,
     episodes: int = TIMED_EPISODES,
 ) -> Path:
     """The timed pass: mean wall-clock time per decision, written to ``timing.json``.
@@ -135,6 +137,7 @@ def time_decisions(
     """
     from rhtn.worlds.episode import run_episode
 
+    grid_of = grid_of or arm_grid
     table: dict[str, Any] = {"episodes_per_p": episodes, "cpus": os.cpu_count(), "arms": {}}
     for arm in arms:
         grid = grid_of(arm, base_seed)
