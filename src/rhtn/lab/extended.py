@@ -342,17 +342,28 @@ def _expectations(found: Mapping[str, list[dict]]) -> list[str]:
             low, high = diff.ci_low, diff.ci_high
             holds, fails = (low > 0, high < 0) if side > 0 else (high < 0, low > 0)
             verdict = "holds" if holds else "**does not hold**" if fails else "not shown"
+            # The same difference without respawns and with them: the two regimes differ.
+            split = []
+            for name, keep in (("p = 0", lambda r: float(r["p"]) == 0),
+                               ("p > 0", lambda r: float(r["p"]) > 0)):
+                part = _paired([r for r in plan if keep(r)], greedy, measure)
+                if part is not None:
+                    split.append(f"{name}: {_format(part, signed=True)}")
             lines.append(f"| {world_title(world)} | adaptive-plan: {words} | Δ "
-                         f"{_format(diff, signed=True)} | {verdict} |")
+                         f"{_format(diff, signed=True)}; {'; '.join(split)} | {verdict} |")
+        episodes = 0
+        offenders = []
         for label, rows in found.items():
             for agent in _CAREFUL:
                 mine = _select(rows, world, agent)
-                if not mine:
-                    continue
+                episodes += len(mine)
                 total = sum(int(r["discrepancies"]) for r in mine)
-                verdict = "holds" if total == 0 else "**does not hold**"
-                lines.append(f"| {world_title(world)} | {agent} ({label}): zero D-discrepancies "
-                             f"| {total} in {len(mine)} episodes | {verdict} |")
+                if total:
+                    offenders.append(f"{agent} ({label}): {total}")
+        verdict = "**does not hold**" if offenders else "holds"
+        measured = "; ".join(offenders) if offenders else f"0 in {episodes} episodes"
+        lines.append(f"| {world_title(world)} | every careful variant, every arm: zero "
+                     f"D-discrepancies | {measured} | {verdict} |")
     lines.append("")
     return lines
 
