@@ -152,3 +152,13 @@ def test_options_beyond_the_paper_get_their_own_configuration_hash(tmp_path, cap
     # Mixing them into one results file is refused, naming what differs.
     assert main([*base, "--lookahead", "3", "--out", str(tmp_path / "a")]) == 2
     assert "differing settings: agent_options" in capsys.readouterr().err
+
+
+def test_the_energy_directive_is_an_oreschu_option(tmp_path, capsys):
+    assert main(["sweep", "--world", "all", "--energy-directive", "--out", str(tmp_path)]) == 2
+    _one_line_error(capsys, "--energy-directive is an O-RESCHU option")
+    assert main(["sweep", "--world", "oreschu", "--agents", "adaptive", "--episodes", "1",
+                 "--p", "0", "--energy-directive", "--backend", "serial",
+                 "--out", str(tmp_path)]) == 0
+    with ResultsStore.open(tmp_path) as store:
+        assert store.world_configs()["oreschu"][1]["energy_directive"] is True

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 
+from rhtn.errors import ConfigError
 from rhtn.lab.executors import BACKENDS
 
 HELP = "run a grid of episodes (worlds x agents x p x episodes) into DIR/results.sqlite"
@@ -69,6 +70,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="least free cells between hazards (default 1; 0 lets them touch)",
     )
     parser.add_argument(
+        "--energy-directive", action="store_true",
+        help="oreschu only: a hard 'keep enough energy to reach the destination' directive, "
+        "the red-zone one made soft",
+    )
+    parser.add_argument(
         "--p",
         default="0:0.5:0.05",
         metavar="P",
@@ -99,7 +105,8 @@ def describe(result: object) -> str:
 
 
 def option_overrides(world: str, args: argparse.Namespace) -> dict[str, object]:
-    """The episode keywords of ``--lookahead``, ``--wind`` and ``--gap`` for ``world``.
+    """The episode keywords of ``--lookahead``, ``--wind``, ``--gap`` and
+    ``--energy-directive`` for ``world``.
 
     Only options that differ from the paper's are passed, so a sweep without them keeps
     the paper's configuration hash and can resume into the same results directory.
@@ -113,6 +120,10 @@ def option_overrides(world: str, args: argparse.Namespace) -> dict[str, object]:
         options["wind"] = args.wind
     if args.gap is not None:
         options.update(gap_setting(world, args.gap))
+    if args.energy_directive:
+        if world != "oreschu":
+            raise ConfigError("--energy-directive is an O-RESCHU option: add --world oreschu")
+        options["energy_directive"] = True
     return options
 
 
