@@ -28,7 +28,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "world", nargs="?", metavar="WORLD", help="oreschu or monster (or use --from-trace)"
     )
-    parser.add_argument("--agent", default="adaptive", help="compliant, nonadaptive or adaptive")
+    parser.add_argument(
+        "--agent", default="adaptive",
+        help="compliant, nonadaptive, adaptive, adaptive-plan or adaptive-wait",
+    )
     parser.add_argument("--p", type=float, default=0.0, help="hazard respawn probability")
     parser.add_argument("--seed", type=int, default=0, help="the episode's seed")
     parser.add_argument(
