@@ -178,6 +178,71 @@ def offline_table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+IPC = {
+    # gtpyhop-examples' IPC-2020 total-order translations: goal attribute, last problem
+    "Blocksworld-GTOHP": ("on", 41),  # BW_rand_43 (p20): see BENCHMARKS.md
+    "Childsnack": ("served", 28),
+}
+
+
+def ipc(repeat: int) -> list[dict[str, Any]]:
+    """GTPyhop's own IPC-2020 benchmark problems, planned by both (GTPyhop: recursive).
+
+    These domains put ``('nop',)`` actions in their methods; GTPyhop 2.0.2 drops them
+    from its plans, GTPyhop 1.0 and rhtn keep them, so the plans are asserted identical
+    once the nops are taken out, and times are per action of GTPyhop's plan.
+    """
+    rows = []
+    with contextlib.redirect_stdout(io.StringIO()):
+        gtpyhop.set_verbose_level(0)
+        rg.set_verbose_level(0)
+        gtpyhop.set_recursive_planning("recursive_dfs")
+    for name, (attribute, last) in IPC.items():
+        package = f"gtpyhop.examples.ipc-2020-total-order.{name}"
+        with contextlib.redirect_stdout(io.StringIO()):
+            theirs = importlib.import_module(package)
+            ours = rg.import_unchanged(package)
+        their_problems, our_problems = theirs.get_problems(), ours.get_problems()
+        for problem in sorted(their_problems, key=lambda p: int("".join(filter(str.isdigit, p)))):
+            if int("".join(filter(str.isdigit, problem))) > last:
+                continue
+            their_goal, our_goal = gtpyhop.Multigoal(problem), rg.Multigoal(problem)
+            setattr(their_goal, attribute, their_problems[problem][1])
+            setattr(our_goal, attribute, our_problems[problem][1])
+            gtpyhop.set_current_domain(theirs.the_domain)
+            timed = best_times({
+                "rhtn": lambda s=our_problems[problem][0], g=our_goal, d=ours.the_domain:
+                    rg.find_plan(s, [g], domain=d),
+                "gtpyhop": lambda s=their_problems[problem][0], g=their_goal:
+                    gtpyhop.find_plan(s, [g]),
+            }, repeat)
+            reference = timed["gtpyhop"][1]
+            assert [a for a in timed["rhtn"][1] if a != ("nop",)] == reference, problem
+            rows.append({"domain": name, "problem": problem, "actions": len(reference),
+                         "nops": len(timed["rhtn"][1]) - len(reference),
+                         "gtpyhop": timed["gtpyhop"][0] / len(reference),
+                         "rhtn": timed["rhtn"][0] / len(reference)})
+    return rows
+
+
+def ipc_table(rows: list[dict[str, Any]]) -> str:
+    """Markdown: per IPC domain, the speed-up per planned action over its problems."""
+    lines = ["| domain | problems | actions (GTPyhop's plans) | nops kept by rhtn | "
+             "GTPyhop recursive µs/action (median) | rhtn µs/action (median) | "
+             "speed-up min / median / max |", "| --- | ---: | ---: | ---: | ---: | ---: | --- |"]
+    for name in IPC:
+        group = [r for r in rows if r["domain"] == name]
+        speedups = [r["gtpyhop"] / r["rhtn"] for r in group]
+        lines.append(
+            f"| {name} | {len(group)} | {min(r['actions'] for r in group)}-"
+            f"{max(r['actions'] for r in group)} | {sum(r['nops'] for r in group)} | "
+            f"{statistics.median(r['gtpyhop'] for r in group) * 1e6:.1f} | "
+            f"{statistics.median(r['rhtn'] for r in group) * 1e6:.1f} | "
+            f"{min(speedups):.1f}x / {statistics.median(speedups):.1f}x / "
+            f"{max(speedups):.1f}x |")
+    return "\n".join(lines)
+
+
 ONLINE_DECIDERS = ("gtpyhop recursive", "gtpyhop iterative-bt", "rhtn",
                    "rhtn.gtpyhop agent", "rhtn.gtpyhop re-plan")
 
@@ -295,6 +360,8 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--offline", action="store_true", help="blocks world only")
     parser.add_argument("--online", action="store_true", help="O-RESCHU only")
+    parser.add_argument("--no-ipc", action="store_true",
+                        help="skip gtpyhop-examples' IPC-2020 problems")
     parser.add_argument("--repeat", type=int, default=5, help="runs per problem (best taken)")
     parser.add_argument("--seeds", type=int, default=3, help="instances per size")
     parser.add_argument("--sizes", type=int, nargs="*", default=list(SIZES))
@@ -308,6 +375,9 @@ def main(argv: list[str] | None = None) -> None:
         rows = offline(args.repeat, tuple(args.sizes), args.seeds)
         print(offline_table(rows))
         print()
+        if not args.no_ipc:
+            print(ipc_table(ipc(max(1, args.repeat // 2))))
+            print()
     if not args.offline:
         # Best of --repeat whole runs: the decisions are the same every time.
         runs = [online(tuple(args.ps), args.episodes) for _ in range(max(1, args.repeat // 2))]

@@ -7,7 +7,9 @@ in both; every ``find_plan`` / ``pyhop`` / ``run_lazy_lookahead`` call and every
 ``check_result`` the example makes is recorded. rhtn must pass every check the example
 makes, and plan what GTPyhop 2.0.2 plans, except where GTPyhop 2.0.2 drops an action
 that leaves the state unchanged (GTPyhop 1.0 keeps it, and so does rhtn). Those cases
-are listed in ``KEPT_UNCHANGING_ACTIONS`` and checked one by one.
+are listed in ``KEPT_UNCHANGING_ACTIONS`` and checked one by one. Seeded random
+blocks-world problems and the IPC-2020 translations' own problems are compared the same
+way at the end.
 """
 
 from __future__ import annotations
