@@ -37,6 +37,7 @@ from rhtn.lab.grid import PAPER_EPISODES, PAPER_PROBABILITIES, PAPER_WORLDS, Gri
 from rhtn.lab.measures import measure_label, measures_of, world_title
 from rhtn.lab.stats import Cell, Summary, mean_ci, summarise
 from rhtn.lab.store import ResultsStore
+from rhtn.worlds.variants import CAREFUL, VARIANTS
 
 #: The folder of the extended results inside a results directory.
 EXTENDED_DIR = "extended"
@@ -45,8 +46,8 @@ TIMING_FILE = "timing.json"
 #: Episodes per p (and per arm, world and variant) of the timed pass.
 TIMED_EPISODES = 10
 
-_ALL = ("compliant", "nonadaptive", "adaptive", "adaptive-plan", "adaptive-wait")
-_CAREFUL = ("nonadaptive", "adaptive", "adaptive-plan", "adaptive-wait")
+_ALL: tuple[str, ...] = tuple(VARIANTS)
+_CAREFUL: tuple[str, ...] = CAREFUL
 
 
 @dataclass(frozen=True)

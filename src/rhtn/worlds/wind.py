@@ -26,18 +26,19 @@ further steps (lookahead) move every outcome, so the belief spreads with each on
 from __future__ import annotations
 
 import random
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from types import MappingProxyType
 from typing import Any
 
 from rhtn.worlds.grid import DELTAS, Cell, GridState
 
 #: The offset of each step's two drift cells: across the direction of the move.
-ACROSS: dict[str, tuple[Cell, Cell]] = {
+ACROSS: Mapping[str, tuple[Cell, Cell]] = MappingProxyType({
     "up": ((-1, 0), (1, 0)),
     "down": ((-1, 0), (1, 0)),
     "left": ((0, -1), (0, 1)),
     "right": ((0, -1), (0, 1)),
-}
+})
 
 
 def outcomes(cell: Cell, move: str, width: int, height: int) -> tuple[Cell, ...]:
