@@ -103,3 +103,22 @@ def test_careful_variants_incur_no_d_discrepancy_under_wind(seed, wind, p, looka
             assert result["discrepancies"] == 0, (world, agent, result)
             if world == "monster":
                 assert result["deaths"] == 0
+
+
+def test_under_wind_a_state_with_points_projects_every_landing_with_its_own_points():
+    from rhtn.worlds.energy import EnergyState
+    from rhtn.worlds.wind import EnergyBelief
+
+    picture = """
+    S0 .  .
+    .  #  a
+    """
+    world = from_ascii("oreschu", picture, zone_size=1, wind=0.2, energy_directive=True,
+                       red_cost=5, energy=10)
+    after = world.domain.apply(world.state, ("right", 0))
+    assert isinstance(after, EnergyBelief) and isinstance(after, EnergyState)
+    assert sorted((o.cells[0], o.energy[0]) for o in after.outcomes) == [
+        ((1, 0), 9), ((1, 1), 5)]
+    # The planner takes the belief where it took the state: a whole episode plays.
+    result = play(world, "adaptive")
+    assert result["discrepancies"] == 0

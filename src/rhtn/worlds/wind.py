@@ -30,6 +30,7 @@ from collections.abc import Callable, Mapping
 from types import MappingProxyType
 from typing import Any
 
+from rhtn.worlds.energy import Costs, EnergyState
 from rhtn.worlds.grid import DELTAS, Cell, GridState
 
 #: The offset of each step's two drift cells: across the direction of the move.
@@ -115,6 +116,55 @@ class Belief(GridState):
         return f"Belief(cells={self.cells}, {len(self.outcomes)} outcomes)"
 
 
+class EnergyBelief(EnergyState):
+    """A :class:`Belief` of a state that carries points (the energy directive under wind).
+
+    An :class:`~rhtn.worlds.energy.EnergyState` itself, so the planner takes it where it
+    took the state it came from; ``energy`` is the aimed landing's, ``outcomes`` every
+    landing with its own points.
+    """
+
+    __slots__ = ("outcomes",)
+
+    def __init__(
+        self,
+        board: Any,
+        cells: tuple[Cell, ...],
+        goals: tuple[int | None, ...],
+        energy: tuple[int, ...],
+        costs: Costs,
+        outcomes: tuple[GridState, ...],
+    ) -> None:
+        super().__init__(board, cells, goals, energy, costs)
+        self.outcomes = outcomes
+
+    def __eq__(self, other: object) -> bool:
+        return (
+            isinstance(other, EnergyBelief)
+            and super().__eq__(other)
+            and self.outcomes == other.outcomes
+        )
+
+    def __hash__(self) -> int:
+        return hash((super().__hash__(), self.outcomes))
+
+    def __repr__(self) -> str:
+        return f"EnergyBelief(cells={self.cells}, {len(self.outcomes)} outcomes)"
+
+
+def outcomes_of(state: Any) -> tuple[GridState, ...] | None:
+    """The states a belief stands for, or None for a concrete state."""
+    return state.outcomes if isinstance(state, Belief | EnergyBelief) else None
+
+
+def _belief(state: GridState, cells: tuple[Cell, ...], outcomes: tuple[GridState, ...]) -> Any:
+    """A belief of the same kind as ``state`` (so the planner accepts it) over ``outcomes``."""
+    if isinstance(state, EnergyState):
+        energy = getattr(outcomes[0], "energy", state.energy)
+        return EnergyBelief(state.board, cells, state.goals, energy, state.costs, outcomes)
+    return Belief(state.board, cells, state.goals, outcomes)
+
+
 def windy_move(step: str) -> Callable[[GridState, int], GridState | None]:
     """The action ``step`` under wind: a :class:`Belief` over where the agent may land.
 
@@ -130,7 +180,7 @@ def windy_move(step: str) -> Callable[[GridState, int], GridState | None]:
         aimed = (x + dx, y + dy)
         if not (0 <= aimed[0] < width and 0 <= aimed[1] < height):
             return None
-        worlds = state.outcomes if isinstance(state, Belief) else (state,)
+        worlds = outcomes_of(state) or (state,)
         seen: dict[Any, GridState] = {}
         for world in worlds:
             for cell in outcomes(world.cells[agent], step, width, height):
@@ -138,7 +188,7 @@ def windy_move(step: str) -> Callable[[GridState, int], GridState | None]:
                 seen.setdefault(_identity(after), after)
         cells = list(state.cells)
         cells[agent] = aimed
-        return Belief(board, tuple(cells), state.goals, tuple(seen.values()))
+        return _belief(state, tuple(cells), tuple(seen.values()))
 
     return move
 
@@ -155,8 +205,9 @@ def on_every_outcome(predicate: Callable[[Any, Any], Any]) -> Callable[[Any, Any
     """
 
     def check(state: Any, agent: Any) -> Any:
-        if isinstance(state, Belief):
-            for world in state.outcomes:
+        worlds = outcomes_of(state)
+        if worlds is not None:
+            for world in worlds:
                 witness = predicate(world, agent)
                 if witness:
                     return witness
