@@ -29,6 +29,7 @@ from rhtn.worlds.config import gap_setting, make_config
 from rhtn.worlds.navigation import is_stop
 from rhtn.worlds.registry import world_named
 from rhtn.worlds.simulator import ACTIVE, GridWorld
+from rhtn.worlds.strategies import Strategy
 from rhtn.worlds.streams import check_seed
 from rhtn.worlds.variants import VARIANTS, strategy_of, variant_named
 
@@ -150,7 +151,7 @@ def play(
 def _play(
     world: GridWorld,
     policy: Policy,
-    strategy: Any,
+    strategy: Strategy,
     writer: TraceWriter | None,
     record: bool,
     decisions: bool,
