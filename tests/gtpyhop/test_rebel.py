@@ -264,3 +264,14 @@ def test_an_agent_recursing_on_its_goal_keeps_a_short_todo_list(grid):
         state = move(state.copy(), *decision.action[1:])
         assert len(agent.tasks) <= 2, agent.tasks
     assert state.at["robot"] == (0, 30) and agent.decide(state).status == "idle"
+
+
+def test_the_trace_names_multigoals_as_gtpyhop_prints_them(grid):
+    grid.declare_multigoal_methods(gtpyhop.m_split_multigoal)
+    out = io.StringIO()
+    start = State("s", at={"robot": (0, 0)}, puddles={"cells": frozenset()})
+    goal = Multigoal("corner", at={"robot": (0, 1)})
+    gtpyhop.rebel_lookahead(start, [goal], policy=Compliant(), trace=TraceWriter(out))
+    first = json.loads(out.getvalue().splitlines()[0])
+    assert first["chain"][0][0] == ["_multigoal", "<Multigoal corner>"]
+    assert "for <Multigoal corner>" in first["sentence"]

@@ -39,7 +39,7 @@ from rhtn.errors import DomainError
 from rhtn.gtpyhop.adapter import format_item, from_tasks, to_tasks
 from rhtn.gtpyhop.api import Domain, _require_domain
 from rhtn.gtpyhop.lazy_lookahead import execute_command
-from rhtn.htn.tasks import Task
+from rhtn.htn.tasks import Task, format_task
 from rhtn.rebel.agent import Agent
 from rhtn.rebel.decision import ABANDONED as DECIDED_ABANDON
 from rhtn.rebel.decision import FAILED as DECIDED_FAIL
@@ -218,13 +218,15 @@ def rebel_lookahead(
                            max_expansions=max_expansions)
     decisions: list[Decision] = []
     failed: list[tuple[int, Task]] = []
+    # Multigoals read as their names in the trace unless the writer has its own format.
+    fmt = trace.fmt if trace is not None and trace.fmt is not format_task else format_item
     tries = 1
     status = OUT_OF_STEPS
     for tick in range(max_steps):
         decision = agent.decide(state, tick)
         decisions.append(decision)
         if trace is not None:
-            trace.write(decision)
+            trace.write_record(decision.to_dict(fmt))
         if decision.status in _ENDINGS:
             status = _ENDINGS[decision.status]
             break
