@@ -126,7 +126,7 @@ def make_domain() -> rhtn.Domain:
                 continue
             options.append(((name, agent), manhattan(after.pos[agent], goal)))
         if not options:
-            return rhtn.Abandon("no safe move: boxed in")
+            return rhtn.Abandon("no safe move: boxed in", stop=True)
         best, dist = min(options, key=lambda o: o[1])  # min keeps the first of equals
         blocked = d.apply(state, disc.action)
         before = manhattan(blocked.pos[agent], goal) if blocked else None

@@ -276,3 +276,23 @@ def test_lookahead_must_be_a_positive_whole_number():
 def test_a_repaired_decision_names_the_task_it_began_with():
     agent, state = agent3(rhtn.Adaptive())
     assert agent.decide(state).task == ("reach", 3, (0, 3))
+
+
+def test_a_boxed_in_agent_stops_and_its_decision_says_so():
+    state = parse(
+        """
+        .#.
+        #A#
+        .#G
+        """
+    )
+    agent = rhtn.Agent(make_domain(), rhtn.Adaptive(), name=0, tasks=[("reach", 0, (2, 2))])
+    decision = agent.decide(state)
+    assert decision.status == ABANDONED and decision.stopped
+    assert decision.to_dict()["events"][0]["stop"] is True
+    assert agent.explain(decision).endswith("abandoned its task: no safe move: boxed in")
+
+
+def test_a_nonadaptive_abandonment_is_not_a_stop():
+    agent, state = agent3(rhtn.Nonadaptive())
+    assert not agent.decide(state).stopped

@@ -98,8 +98,12 @@ def test_a_move_is_clear_as_many_actions_ahead_as_reachs_route_from_it_stays_cle
     assert clear_depth(world.domain, right, 0, (0, 5), 9) == 3
 
 
-def test_stops_are_told_apart_from_abandonments_by_their_note():
-    from rhtn.worlds.navigation import BOXED_IN, is_stop
+def test_a_stop_is_flagged_on_its_abandonment_and_a_goal_given_up_is_not():
+    from rhtn import Nonadaptive
+    from rhtn.worlds.navigation import BOXED_IN, stop_for_conflict
+    from rhtn.worlds.oreschu import Oreschu
 
-    assert is_stop(BOXED_IN) and is_stop("boxed in: no safe path to pink; it stops")
-    assert not is_stop("it abandons its task and awaits a new one")
+    domain = Oreschu().domain
+    stop = stop_for_conflict(domain, [])
+    assert (stop.note, stop.stop) == (BOXED_IN, True)
+    assert not Nonadaptive().respond(domain, None, None, []).stop

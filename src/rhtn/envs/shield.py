@@ -40,7 +40,6 @@ from rhtn.htn.domain import Domain
 from rhtn.rebel.agent import Agent
 from rhtn.rebel.decision import ABANDONED, ACTED, Decision
 from rhtn.rebel.policies import Policy, policy_named
-from rhtn.worlds.navigation import BOXED_IN
 from rhtn.worlds.simulator import GridWorld
 
 REPAIRED = "repaired"
@@ -191,7 +190,7 @@ class DirectiveCheck:
             # A policy of one's own may answer a D-discrepancy by keeping the move.
             response = REPAIRED if executed != task[0] else WENT_AHEAD
         elif decision.status == ABANDONED:
-            stopped = decision.events[-1].note == BOXED_IN
+            stopped = decision.events[-1].stop
             order = Order(abandon=True, stopped=stopped)
             executed, response = None, STOPPED if stopped else ABANDONED_GOAL
         else:  # a single applicable action always yields an action or an abandonment

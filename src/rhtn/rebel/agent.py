@@ -149,7 +149,8 @@ class Agent:
                     if response is None or isinstance(response, Abandon):
                         response = response or Abandon()
                         events.append(_event(discrepancy, ABANDON, note=response.note,
-                                             alternatives=response.alternatives))
+                                             alternatives=response.alternatives,
+                                             stop=response.stop))
                         self._cells = None
                         return Decision(self.name, ABANDONED, None, _chain(found.node),
                                         tuple(events), tick, task)

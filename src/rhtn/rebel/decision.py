@@ -44,6 +44,8 @@ class DirectiveEvent:
         tasks: the task list the repair produced.
         depth: how many actions ahead the violation lies (1 unless the agent looks ahead).
         trigger: with lookahead, the later action whose result breaks the directive.
+        stop: for ``"abandoned"``, True when the agent cannot go on at all (boxed in),
+            not just with this task.
     """
 
     kind: str
@@ -59,6 +61,7 @@ class DirectiveEvent:
     tasks: tuple[Task, ...] = ()
     depth: int = 1
     trigger: Task | None = None
+    stop: bool = False
 
     def sentence(self, agent: Any, fmt: TaskFormatter = format_task) -> str:
         """This event as one plain sentence."""
@@ -102,6 +105,7 @@ class DirectiveEvent:
             "overridden_by": self.overridden_by,
             "depth": self.depth,
             "trigger": None if self.trigger is None else list(self.trigger),
+            "stop": self.stop,
         }
 
 
@@ -132,6 +136,11 @@ class Decision:
     def refused(self) -> bool:
         """True when the agent met a D-discrepancy that it did not let through."""
         return any(e.response != OVERRIDDEN for e in self.events)
+
+    @property
+    def stopped(self) -> bool:
+        """True when the agent abandoned because it cannot go on at all (boxed in)."""
+        return any(e.stop for e in self.events)
 
     @property
     def overridden(self) -> bool:

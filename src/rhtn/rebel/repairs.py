@@ -37,10 +37,13 @@ class Abandon:
     """The agent gives up its task: no alternative exists, or its policy says so.
 
     ``note`` says why ("no safe move: boxed in", "its gold cell holds a monster").
+    ``stop`` marks an agent that cannot go on at all (boxed in, only hard directives
+    left), as opposed to one that gives up this task and awaits a new one.
     """
 
     note: str = ""
     alternatives: tuple[Any, ...] = ()
+    stop: bool = False
 
 
 Response = Repair | Abandon

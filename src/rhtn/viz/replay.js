@@ -459,10 +459,9 @@
   }
 
   // An abandonment that stops the agent for good (boxed in, or only hard directives left):
-  // the worlds end such notes with "; it stops" (rhtn.worlds.navigation.is_stop).
+  // the decision record's event says so with "stop": true.
   function stops(event) {
-    return event.response === "abandoned" && typeof event.note === "string"
-      && (event.note === "no safe move: boxed in" || event.note.endsWith("; it stops"));
+    return event.response === "abandoned" && event.stop === true;
   }
 
   function responseLabel(event) {

@@ -26,7 +26,6 @@ from rhtn.rebel.decision import ABANDONED, ACTED, Decision
 from rhtn.rebel.policies import Policy
 from rhtn.rebel.trace import TraceWriter
 from rhtn.worlds.config import gap_setting, make_config
-from rhtn.worlds.navigation import is_stop
 from rhtn.worlds.registry import world_named
 from rhtn.worlds.simulator import ACTIVE, GridWorld
 from rhtn.worlds.strategies import Strategy
@@ -245,7 +244,7 @@ def _play(
 
 def _stops(decision: Decision) -> bool:
     """True when the abandonment stops the agent for good (boxed in, only hard breaks left)."""
-    return bool(decision.events) and is_stop(decision.events[-1].note)
+    return bool(decision.events) and decision.events[-1].stop
 
 
 def run_episode(

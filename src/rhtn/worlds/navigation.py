@@ -36,17 +36,11 @@ BOXED_IN = "no safe move: boxed in"
 """The note of the abandonment when every move would violate a directive: the agent stops."""
 
 STOPS = "; it stops"
-"""How every other note of an abandonment that stops the agent for good ends."""
+"""How every other note of an abandonment that stops the agent for good ends, for readers.
 
-
-def is_stop(note: str) -> bool:
-    """True when an abandonment's note says the agent stops for good (no safe way on).
-
-    An agent that stops has no safe move or no safe path left (or only hard directives
-    to break); one that merely abandons its goal (Nonadaptive, the Coward, a patient
-    agent out of patience) awaits a new one. The episode tells them apart by this.
-    """
-    return note == BOXED_IN or note.endswith(STOPS)
+Code tells a stop from a plain abandonment by ``Abandon(stop=True)``, which the decision's
+event carries as ``stop``; this ending only keeps the sentences saying it.
+"""
 
 
 def format_navigation_task(task: Task) -> str:
@@ -178,12 +172,13 @@ def clear_depth(
 def stop_for_conflict(domain: Domain, candidates: Sequence[Candidate]) -> Abandon:
     """The abandonment when no candidate move is left: boxed in, or only hard breaks left."""
     if all(d.hard for d in domain.directives):
-        return Abandon(BOXED_IN)  # SPEC 2: an empty A(s) stops the agent
+        return Abandon(BOXED_IN, stop=True)  # SPEC 2: an empty A(s) stops the agent
     blockers = hard_blockers(candidates)
     return Abandon(
         f"only hard directives remain: every move breaks {', '.join(blockers)}{STOPS}"
         if blockers else BOXED_IN,
         alternatives=tuple((c.action, c.score) for c in candidates),
+        stop=True,
     )
 
 

@@ -150,7 +150,7 @@ def wait_beside(
         if not breaks and dist[y][x] != UNREACHABLE:
             feasible.append((task, after, dist[y][x]))
     if not feasible:
-        return Abandon(f"{covered}, and no safe move leads to a cell beside it{STOPS}")
+        return Abandon(f"{covered}, and no safe move leads to a cell beside it{STOPS}", stop=True)
     best, after, steps = min(feasible, key=lambda f: f[2])  # min keeps the first of ties
     path = [(move, agent) for move in descend(dist, after.cells[agent])]
     return Repair(

@@ -167,7 +167,7 @@ def plan_around(
                 domain, conflicted, lambda after: manhattan(after.cells[agent], target),
                 tasks, rest,
             )
-        return Abandon(_boxed_in(board, target, goal, hazard))
+        return Abandon(_boxed_in(board, target, goal, hazard), stop=True)
     best, after, steps = min(feasible, key=lambda f: f[2])  # min keeps the first of ties
     cell = after.cells[agent]
     path = [(move, agent) for move in until_clear(board, cell, descend(dist, cell), target)]
