@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import functools
+import gc
 import importlib
 import io
 import os
@@ -188,9 +189,10 @@ IPC = {
 def ipc(repeat: int) -> list[dict[str, Any]]:
     """GTPyhop's own IPC-2020 benchmark problems, planned by both (GTPyhop: recursive).
 
-    These domains put ``('nop',)`` actions in their methods; GTPyhop 2.0.2 drops them
+    Blocksworld-GTOHP puts ``('nop',)`` actions in its methods; GTPyhop 2.0.2 drops them
     from its plans, GTPyhop 1.0 and rhtn keep them, so the plans are asserted identical
-    once the nops are taken out, and times are per action of GTPyhop's plan.
+    once the nops are taken out, and times are per action of GTPyhop's plan. Its last
+    problem, BW_rand_43, is left out: neither planner finds a plan for it in minutes.
     """
     rows = []
     with contextlib.redirect_stdout(io.StringIO()):
@@ -355,6 +357,11 @@ def online_table(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _settle() -> None:
+    gc.collect()
+    gc.freeze()
+
+
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print Markdown tables for BENCHMARKS.md."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -371,14 +378,19 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     # GTPyhop's recursive strategy recurses once per todo item: 100 blocks need more stack.
     sys.setrecursionlimit(max(sys.getrecursionlimit(), 50_000))
+    # Each part starts with the objects left by the parts before it frozen out of the
+    # garbage collector's way, so that their order does not change their figures.
     if not args.online:
+        _settle()
         rows = offline(args.repeat, tuple(args.sizes), args.seeds)
         print(offline_table(rows))
         print()
         if not args.no_ipc:
-            print(ipc_table(ipc(max(1, args.repeat // 2))))
+            _settle()
+            print(ipc_table(ipc(args.repeat)))
             print()
     if not args.offline:
+        _settle()
         # Best of --repeat whole runs: the decisions are the same every time.
         runs = [online(tuple(args.ps), args.episodes) for _ in range(max(1, args.repeat // 2))]
         best = min(runs, key=lambda r: r["per_decision"]["rhtn"])

@@ -258,15 +258,17 @@ def test_random_blocks_problems_plan_as_gtpyhop_2_0_2_plans_them(example, pose):
         gtpyhop_main.current_domain = current
 
 
-# gtpyhop-examples' IPC-2020 total-order translations (Blocksworld-GTOHP, Childsnack)
-# put a ('nop',) action in many methods. It changes nothing, so GTPyhop 2.0.2 drops it
-# from every plan, and GTPyhop 1.0 and rhtn keep it: their plans are GTPyhop 2.0.2's with
-# the nops in place, every one of the problems below.
+# gtpyhop-examples' IPC-2020 total-order translations. Blocksworld-GTOHP puts a ('nop',)
+# action in many methods; it changes nothing, so GTPyhop 2.0.2 drops it from every plan,
+# and GTPyhop 1.0 and rhtn keep it: their plans are GTPyhop 2.0.2's with the nops in
+# place, on every problem below. Childsnack's plans have no nop and are identical; they
+# depend on the order in which its methods iterate over sets in the state, which is why
+# copy_state rebuilds sets exactly as copy.deepcopy does.
 IPC_DOMAINS = {"Blocksworld-GTOHP": ("on", 21), "Childsnack": ("served", 15)}
 
 
 @pytest.mark.parametrize("name", list(IPC_DOMAINS))
-def test_ipc_2020_problems_plan_as_gtpyhop_2_0_2_with_its_nops_kept(name):
+def test_ipc_2020_problems_plan_as_gtpyhop_2_0_2_with_unchanging_nops_kept(name):
     attribute, up_to = IPC_DOMAINS[name]
     package = f"gtpyhop.examples.ipc-2020-total-order.{name}"
     with contextlib.redirect_stdout(io.StringIO()):
