@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-HELP = "draw the paper's figures of DIR/results.sqlite into DIR/figures/*.png"
+HELP = "Draw the paper's figures of DIR/results.sqlite into DIR/figures/*.png."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-HELP = "write DIR/REPORT.md and DIR/summary.csv (and the figures) from DIR/results.sqlite"
+HELP = "Write DIR/REPORT.md and DIR/summary.csv (and the figures) from DIR/results.sqlite."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -7,9 +7,9 @@ import argparse
 from rhtn.cli.sweep import add_backend_arguments, describe
 
 HELP = (
-    "run the paper's experiment (both worlds, 3 agents, 11 p, 100 episodes: 6,600 "
+    "Run the paper's experiment (both worlds, 3 agents, 11 p, 100 episodes: 6,600 "
     "episodes), then draw the figures and write DIR/REPORT.md; --extended adds the "
-    "variants and options beyond the paper"
+    "variants and options beyond the paper."
 )
 
 

@@ -8,7 +8,7 @@ import os
 from rhtn.errors import ConfigError
 from rhtn.lab.executors import BACKENDS
 
-HELP = "run a grid of episodes (worlds x agents x p x episodes) into DIR/results.sqlite"
+HELP = "Run a grid of episodes (worlds x agents x p x episodes) into DIR/results.sqlite."
 
 
 def add_backend_arguments(parser: argparse.ArgumentParser) -> None:
