@@ -24,7 +24,7 @@ from typing import Any, ClassVar
 
 from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
-from rhtn.worlds.config import check_names
+from rhtn.worlds.config import _Config, check_names
 from rhtn.worlds.goals import goal_color, goal_name
 from rhtn.worlds.grid import Board, Cell, GridState
 from rhtn.worlds.strategies import Strategy
@@ -59,7 +59,10 @@ class GridWorld:
 
     name: ClassVar[str]
     hazard_kind: ClassVar[str]
-    config_type: ClassVar[type]
+    config_type: ClassVar[type[_Config]]
+    # Set by each world's _start (through reset or set_up), not by __init__.
+    state: GridState
+    status: list[str]
 
     def __init__(self, config: Any = None, **overrides: Any) -> None:
         if config is None:
