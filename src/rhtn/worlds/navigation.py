@@ -220,8 +220,8 @@ def replace_step(
     goes ahead with it, and the engine records the note (an ``unchanged`` event).
     """
     if tasks and best == tasks[0]:
-        return Repair(list(tasks), alternatives=alternatives, note=note)
-    return Repair([best, *rest], replacement=best, alternatives=alternatives, note=note)
+        return Repair(tuple(tasks), alternatives=alternatives, note=note)
+    return Repair((best, *rest), replacement=best, alternatives=alternatives, note=note)
 
 
 def steer_around(

@@ -130,7 +130,7 @@ def wait_beside(
         if tasks and tasks[0] == wait:
             # Already waiting: looking further ahead meets the hazard again. The same
             # list goes ahead, so one decision never spends more than one tick.
-            return Repair(list(tasks), note=f"{covered}: it waits beside it ({left} of "
+            return Repair(tuple(tasks), note=f"{covered}: it waits beside it ({left} of "
                                             f"{patience} ticks of patience left)")
         if left <= 0:
             return Abandon(
@@ -138,7 +138,7 @@ def wait_beside(
                 f"{hazard} {cover} still covers it"
             )
         return Repair(
-            [wait, *with_patience(rest, agent, left - 1)],
+            (wait, *with_patience(rest, agent, left - 1)),
             replacement=wait,
             note=f"{covered}: it waits beside it for the {hazard} to move "
                  f"({left - 1} of {patience} ticks of patience left)",
@@ -154,7 +154,7 @@ def wait_beside(
     best, after, steps = min(feasible, key=lambda f: f[2])  # min keeps the first of ties
     path = [(move, agent) for move in descend(dist, after.cells[agent])]
     return Repair(
-        [best, *path, *with_patience(rest, agent, left)],
+        (best, *path, *with_patience(rest, agent, left)),
         replacement=best,
         alternatives=tuple((task, d + 1) for task, _, d in feasible),
         note=f"{covered}: it heads for a cell beside it to wait there, "

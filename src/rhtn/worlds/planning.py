@@ -177,9 +177,9 @@ def plan_around(
         # The blocked step is on a shortest safe path (the trouble lay further ahead):
         # keep it, and spell out the rest of the path if reach cannot take over yet.
         if not path:
-            return Repair(list(tasks), alternatives=alternatives, note=note)
-        return Repair([best, *path, *rest], alternatives=alternatives, note=note)
-    return Repair([best, *path, *rest], replacement=best, alternatives=alternatives, note=note)
+            return Repair(tuple(tasks), alternatives=alternatives, note=note)
+        return Repair((best, *path, *rest), alternatives=alternatives, note=note)
+    return Repair((best, *path, *rest), replacement=best, alternatives=alternatives, note=note)
 
 
 def _boxed_in(board: Board, target: Cell, goal: int, hazard: str) -> str:
