@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 from rhtn.rebel.trace import TraceError, iter_numbered
 
@@ -117,5 +117,5 @@ def _episode_line(record: dict[str, Any]) -> str:
     return "episode: " + ", ".join(parts)
 
 
-def _fail(path: str | Path, number: int, what: str) -> Any:
+def _fail(path: str | Path, number: int, what: str) -> NoReturn:
     raise TraceError(f"{path}, line {number}: {what}")

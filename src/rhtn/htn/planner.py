@@ -266,6 +266,7 @@ def _search(
                 next_check = expansions + _TIME_CHECK_EVERY
                 now = time.perf_counter()
                 if now > deadline:
+                    assert time_limit is not None  # deadline is set only from a time_limit
                     raise BudgetExceeded("time_limit", time_limit, expansions, now - started)
             method = task_methods[index]
             index += 1

@@ -185,6 +185,7 @@ class Agent:
     ) -> Discrepancy | None:
         """RepairTasksIfNeeded's checks (lines 26-31): every directive on s, then on a0(s)."""
         action = found.action
+        assert action is not None  # decide() returns IDLE before checking when there is none
         for kind, checked in ((IMMEDIATE, state), (PROJECTED, found.projected)):
             for directive in self.domain.directives:
                 witness = directive.predicate(checked, self.name)
@@ -196,11 +197,16 @@ class Agent:
                     return discrepancy
                 events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
         if self.lookahead > 1:
-            return self._look_ahead(found, events)
+            return self._look_ahead(found, action, events)
         return None
 
-    def _look_ahead(self, found: FirstAction, events: list[DirectiveEvent]) -> Discrepancy | None:
-        """Check pi_k(s) for k = 2..lookahead by decomposing ahead, executing nothing."""
+    def _look_ahead(
+        self, found: FirstAction, action: Task, events: list[DirectiveEvent]
+    ) -> Discrepancy | None:
+        """Check pi_k(s) for k = 2..lookahead by decomposing ahead, executing nothing.
+
+        ``action`` is ``found.action``, known not to be None.
+        """
         state, cells = found.projected, found.rest
         chain = _chain(found.node)
         for depth in range(2, self.lookahead + 1):
@@ -216,7 +222,7 @@ class Agent:
                 if not witness:
                     continue
                 discrepancy = Discrepancy(PROJECTED, directive, witness, self.name,
-                                          found.action, depth, ahead.action)
+                                          action, depth, ahead.action)
                 by = self._overridden_by(directive.name, chain)
                 if by is None:
                     return discrepancy
