@@ -206,7 +206,6 @@ class Domain:
         overflowing the stack: ``max_expansions`` or ``time_limit`` (seconds) bound the
         search and raise :class:`~rhtn.errors.BudgetExceeded` when they run out.
         """
-        budget = {"max_expansions": max_expansions, "time_limit": time_limit}
         level = _settings.verbose
         rdomain = self.compiled(echo=level >= 3)
         tasks = to_tasks(todo_list, "the todo list given to find_plan")
@@ -215,14 +214,18 @@ class Domain:
             print(f"    state = {getattr(state, '__name__', state)}")
             print(f"    todo_list = [{', '.join(map(format_item, tasks))}]")
         if level >= 2:
-            tree = decompose(rdomain, state, tasks, **budget)
+            tree = decompose(
+                rdomain, state, tasks, max_expansions=max_expansions, time_limit=time_limit
+            )
             plan = None if tree is None else tree.plan
             if tree is not None:
                 print("FP> decomposition:")
                 for root in tree.roots:
                     _print_tree(root, 1)
         else:
-            plan = rhtn_find_plan(rdomain, state, tasks, **budget)
+            plan = rhtn_find_plan(
+                rdomain, state, tasks, max_expansions=max_expansions, time_limit=time_limit
+            )
         result: list[tuple[Any, ...]] | bool = False if plan is None else plan
         if level >= 1:
             print(f"FP> result = {result}\n")
