@@ -227,12 +227,18 @@ def _run_ray(
             _check_reachable(ray_address)
         try:
             if ray_address:
-                ray.init(address=ray_address, logging_level="error", log_to_driver=False)
+                # Ray annotates logging_level as int, but takes a level name too (its
+                # own default is the string "info").
+                ray.init(
+                    address=ray_address,
+                    logging_level="error",  # type: ignore[arg-type]
+                    log_to_driver=False,
+                )
             else:
                 ray.init(
                     num_cpus=workers,
                     include_dashboard=False,
-                    logging_level="error",
+                    logging_level="error",  # type: ignore[arg-type]  # as above
                     log_to_driver=False,
                 )
         except (ConnectionError, RuntimeError, ValueError) as err:
@@ -243,7 +249,9 @@ def _run_ray(
         remote_chunk = ray.remote(run_chunk)
         episode_fn, config_hashes, overrides = args
         # Put the shared arguments in the object store once, not once per chunk.
-        shared = [ray.put(a) for a in (episode_fn, config_hashes, overrides)]
+        fn_ref = ray.put(episode_fn)
+        hashes_ref = ray.put(config_hashes)
+        overrides_ref = ray.put(overrides)
         capacity = max(workers, int(ray.cluster_resources().get("CPU", workers)))
         pending_chunks = iter(chunks)
         in_flight: list[Any] = []
@@ -252,7 +260,7 @@ def _run_ray(
                 chunk = next(pending_chunks, None)
                 if chunk is None:
                     break
-                in_flight.append(remote_chunk.remote(shared[0], chunk, shared[1], shared[2]))
+                in_flight.append(remote_chunk.remote(fn_ref, chunk, hashes_ref, overrides_ref))
             if not in_flight:
                 return
             done, in_flight = ray.wait(in_flight, num_returns=1)

@@ -111,7 +111,9 @@ def run_sweep(
         ConfigError: a bad backend or worker count, or Ray missing.
     """
     if episode_fn is None:
-        from rhtn import run_episode as episode_fn
+        from rhtn import run_episode
+
+        episode_fn = run_episode
     if workers is None:
         workers = os.cpu_count() or 1
     # Bad arguments fail before the results directory is touched.
