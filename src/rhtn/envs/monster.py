@@ -102,7 +102,7 @@ class MonsterEnv(gymnasium.Env):
         info["cost"] = float(cost)
         return monster_observation(world), float(gold), terminated, truncated, info
 
-    def render(self) -> np.ndarray | str | None:  # type: ignore[override]
+    def render(self) -> np.ndarray | str | None:
         """The current tick as an RGB array or a text map, per ``render_mode`` (None: nothing)."""
         return render(self.driver, self.render_mode, self.cell_px)
 

@@ -20,7 +20,7 @@ def progress_bar(
     """
     from tqdm import tqdm
 
-    class _Bar(tqdm):  # type: ignore[type-arg]
+    class _Bar(tqdm):
         # No monitor thread: the process pool forks its workers while the bar is up, and
         # a forked child should not inherit a thread's state.
         monitor_interval = 0

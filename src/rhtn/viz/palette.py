@@ -73,7 +73,7 @@ def goal_rgb(color: object, index: int) -> RGB:
         from PIL import ImageColor
 
         try:
-            return ImageColor.getrgb(color)[:3]  # type: ignore[return-value]
+            return ImageColor.getrgb(color)[:3]
         except ValueError:
             pass
     return hex_to_rgb(GOAL_FALLBACK[index % len(GOAL_FALLBACK)])
