@@ -12,6 +12,7 @@ import argparse
 import json
 from typing import Any
 
+from rhtn.cli.options import add_beyond_paper_options
 from rhtn.errors import ConfigError, RhtnError
 
 HELP = "Play one episode of a world with an agent variant and print its measures."
@@ -26,26 +27,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--agent", default="adaptive", choices=AGENT_NAMES, help="the agent variant"
     )
-    parser.add_argument(
-        "--lookahead", type=int, default=1, metavar="N",
-        help="actions ahead the agents check for projected D-discrepancies (default 1)",
-    )
+    add_beyond_paper_options(parser)
     parser.add_argument(
         "--patience", type=int, default=None, metavar="TICKS",
         help="adaptive-wait: most ticks it waits beside a covered goal (default 20)",
-    )
-    parser.add_argument(
-        "--wind", type=float, default=None, metavar="Q",
-        help="probability that a step drifts one cell sideways (0-1; default 0)",
-    )
-    parser.add_argument(
-        "--gap", type=int, default=None, metavar="G",
-        help="least free cells between hazards (default 1; 0 lets them touch)",
-    )
-    parser.add_argument(
-        "--energy-directive", action="store_true",
-        help="oreschu: a hard 'keep enough energy to reach the destination' directive, "
-        "the red-zone one made soft",
     )
     parser.add_argument(
         "--p", type=float, default=0.0, help="probability a hazard respawns at each tick (0-1)"

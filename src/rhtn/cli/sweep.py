@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 
+from rhtn.cli.options import add_beyond_paper_options
 from rhtn.errors import ConfigError
 from rhtn.lab.executors import BACKENDS
 
@@ -57,23 +58,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="comma-separated agent variants: compliant, nonadaptive, adaptive, "
         "adaptive-plan, adaptive-wait (default: the paper's three)",
     )
-    parser.add_argument(
-        "--lookahead", type=int, default=1, metavar="N",
-        help="actions ahead the agents check for projected D-discrepancies (default 1)",
-    )
-    parser.add_argument(
-        "--wind", type=float, default=0.0, metavar="Q",
-        help="probability that a step drifts one cell sideways (default 0)",
-    )
-    parser.add_argument(
-        "--gap", type=int, default=None, metavar="G",
-        help="least free cells between hazards (default 1; 0 lets them touch)",
-    )
-    parser.add_argument(
-        "--energy-directive", action="store_true",
-        help="oreschu only: a hard 'keep enough energy to reach the destination' directive, "
-        "the red-zone one made soft",
-    )
+    add_beyond_paper_options(parser)
     parser.add_argument(
         "--p",
         default="0:0.5:0.05",
