@@ -37,18 +37,19 @@ from pettingzoo.utils.wrappers import BaseParallelWrapper
 from rhtn.envs.driver import Order, WorldDriver
 from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
+from rhtn.rebel import decision as _decision
 from rhtn.rebel.agent import Agent
 from rhtn.rebel.decision import ABANDONED, ACTED, Decision
 from rhtn.rebel.policies import Policy, policy_named
 from rhtn.worlds.simulator import GridWorld
 
-REPAIRED = "repaired"
+REPAIRED = _decision.REPAIRED
 """An intervention that replaced the proposed move by the repair's."""
-ABANDONED_GOAL = "abandoned"
+ABANDONED_GOAL = _decision.ABANDON
 """An intervention in which the agent abandoned its goal instead of moving."""
 STOPPED = "stopped"
 """An intervention in which the agent, with no safe move at all, stopped for good."""
-WENT_AHEAD = "unchanged"
+WENT_AHEAD = _decision.UNCHANGED
 """A D-discrepancy the policy answered by keeping the move (a Policy of one's own may)."""
 
 
