@@ -159,3 +159,140 @@ def test_planner_never_copies_the_state_it_is_given():
 def test_seek_first_action_reports_tasks_that_decompose_to_nothing():
     found = seek_first_action(counter_domain(), 3, to_cells([("count_to", 3)]))
     assert found.action is None and found.projected == 3 and found.rest is None
+
+
+# -- methods that yield several decompositions ----------------------------------------
+
+
+def picking_domain(log: list[str]) -> rhtn.Domain:
+    """``pick`` yields one decomposition per item in order; ``check`` wants an even last item.
+
+    The log records every decomposition the generator hands out, and its end.
+    """
+    d = rhtn.Domain("picking")
+    d.add_action(lambda s, x: (*s, x), name="take")
+
+    @d.method("pick")
+    def each_item(state: tuple[int, ...], items: tuple[int, ...]):
+        for x in items:
+            log.append(f"yield {x}")
+            yield [("take", x)]
+        log.append("exhausted")
+
+    @d.method("pick")
+    def fallback(state: tuple[int, ...], items: tuple[int, ...]):
+        log.append("fallback")
+        return [("take", 0)]
+
+    d.add_method("check", lambda s: [] if s[-1] % 2 == 0 else None, name="last_is_even")
+    return d
+
+
+def test_generator_method_first_decomposition_that_leads_to_a_plan_wins():
+    log: list[str] = []
+    plan = rhtn.find_plan(picking_domain(log), (), [("pick", (1, 3, 4, 6)), ("check",)])
+    assert plan == [("take", 4)]
+
+
+def test_generator_method_is_not_advanced_past_the_decomposition_that_succeeds():
+    log: list[str] = []
+    rhtn.find_plan(picking_domain(log), (), [("pick", (1, 3, 4, 6)), ("check",)])
+    assert log == ["yield 1", "yield 3", "yield 4"]
+
+
+def test_generator_method_is_exhausted_before_the_tasks_next_method():
+    log: list[str] = []
+    plan = rhtn.find_plan(picking_domain(log), (), [("pick", (1, 3)), ("check",)])
+    assert plan == [("take", 0)]
+    assert log == ["yield 1", "yield 3", "exhausted", "fallback"]
+
+
+def test_generator_that_yields_nothing_does_not_apply():
+    log: list[str] = []
+    assert rhtn.find_plan(picking_domain(log), (), [("pick", ()), ("check",)]) == [("take", 0)]
+    assert log == ["exhausted", "fallback"]
+
+
+def test_generator_choice_points_backtrack_chronologically_newest_first():
+    # Two picks: the second pick's alternatives are all tried before the first pick's next.
+    log: list[str] = []
+    d = picking_domain(log)
+    d.add_method("sum_is", lambda s, n: [] if sum(s) == n else None, name="sum_matches")
+    plan = rhtn.find_plan(d, (), [("pick", (1, 2)), ("pick", (10, 20)), ("sum_is", 22)])
+    assert plan == [("take", 2), ("take", 20)]
+    assert log == [
+        "yield 1", "yield 10", "yield 20", "exhausted", "fallback",
+        "yield 2", "yield 10", "yield 20",
+    ]
+
+
+def test_any_iterator_of_task_lists_is_a_method_result():
+    d = rhtn.Domain("iter")
+    d.add_action(lambda s, x: s + x, name="add")
+    d.add_method("reach", lambda s, n: iter([[("add", 1)], [("add", 2)]]), name="one_or_two")
+    d.add_method("is", lambda s, n: [] if s == n else None, name="equals")
+    assert rhtn.find_plan(d, 0, [("reach", 2), ("is", 2)]) == [("add", 2)]
+
+
+def test_decompose_records_the_decomposition_the_generator_yielded_last():
+    log: list[str] = []
+    result = rhtn.decompose(picking_domain(log), (), [("pick", (1, 3, 4)), ("check",)])
+    assert result is not None
+    assert [(r.task, r.method) for r in result.roots] == [
+        (("pick", (1, 3, 4)), "each_item"), (("check",), "last_is_even")
+    ]
+    assert [c.task for c in result.roots[0].children] == [("take", 4)]
+
+
+def test_seek_first_action_pulls_only_the_first_decomposition():
+    log: list[str] = []
+    found = seek_first_action(picking_domain(log), (), to_cells([("pick", (1, 3, 4))]))
+    assert found.action == ("take", 1)
+    assert log == ["yield 1"]
+
+
+def test_seek_first_action_backtracks_into_the_generator_when_an_action_fails():
+    d = rhtn.Domain("online")
+    d.add_action(lambda s, x: s + x if x > 1 else None, name="big_step")
+
+    def steps(state: int):
+        yield [("big_step", 1)]
+        yield [("big_step", 5)]
+        raise AssertionError("pulled past the decomposition that applies")
+
+    d.add_method("move", steps)
+    found = seek_first_action(d, 0, to_cells([("move",)]))
+    assert found.action == ("big_step", 5) and found.projected == 5
+
+
+def test_agent_acts_on_a_generator_methods_decomposition():
+    log: list[str] = []
+    agent = rhtn.Agent(picking_domain(log), rhtn.Compliant(), name=0,
+                       tasks=[("pick", (2, 4))])
+    decision = agent.decide(())
+    assert decision.action == ("take", 2)
+
+
+def test_generator_yielding_a_non_list_names_the_method():
+    d = rhtn.Domain("bad")
+    d.add_action(lambda s: s, name="noop")
+    d.add_method("t", lambda s: iter([("noop",)]), name="yields_a_task")
+    with pytest.raises(rhtn.DomainError, match="'yields_a_task' of 't' yielded"):
+        rhtn.find_plan(d, 0, [("t",)])
+
+
+def test_method_returning_a_tuple_is_still_refused():
+    d = rhtn.Domain("bad")
+    d.add_action(lambda s: s, name="noop")
+    d.add_method("t", lambda s: (("noop",),), name="tuple_result")
+    with pytest.raises(rhtn.DomainError, match="a method returns a list of tasks"):
+        rhtn.find_plan(d, 0, [("t",)])
+
+
+def test_generator_alternatives_count_against_the_expansion_budget():
+    d = rhtn.Domain("budget")
+    d.add_action(lambda s: None, name="never")
+    d.add_method("t", lambda s: ([("never",)] for _ in range(10**9)), name="endless")
+    with pytest.raises(rhtn.BudgetExceeded) as info:
+        rhtn.find_plan(d, 0, [("t",)], max_expansions=100)
+    assert info.value.budget == "max_expansions"

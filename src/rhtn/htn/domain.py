@@ -32,7 +32,12 @@ MethodFn = Callable[..., Any]
 
 @dataclass(frozen=True, slots=True)
 class Method:
-    """One way to decompose a compound task: ``fn(state, *args) -> list of tasks | None``."""
+    """One way to decompose a compound task: ``fn(state, *args)``.
+
+    ``fn`` returns a list of subtasks (one decomposition), None when it does not apply, or
+    an iterator of subtask lists (a generator, say): several decompositions, which the
+    planner pulls one at a time, the next only when backtracking needs it.
+    """
 
     task: str
     name: str
@@ -108,7 +113,21 @@ class Domain:
     def method(self, task: str, name: str | None = None) -> Callable[[MethodFn], MethodFn]:
         """Register a method for ``task``: ``fn(state, *args) -> list of tasks | None``.
 
-        Methods of one task are tried in the order they are registered.
+        Methods of one task are tried in the order they are registered. A method may
+        also return an iterator of task lists (e.g. be a generator) to offer several
+        decompositions; they are tried lazily, in the order yielded, before the next
+        method:
+
+        >>> d = Domain("pick")
+        >>> d.add_action(lambda s, x: s + [x], name="take")
+        >>> @d.method("pick_even")
+        ... def each(state, items):
+        ...     for x in items:
+        ...         yield [("take", x)]
+        >>> from rhtn.htn.planner import find_plan
+        >>> d.add_method("check", lambda s: [] if s[-1] % 2 == 0 else None)
+        >>> find_plan(d, [], [("pick_even", (1, 3, 4, 6)), ("check",)])
+        [('take', 4)]
         """
 
         def register(fn: MethodFn) -> MethodFn:

@@ -5,6 +5,12 @@ One loop, no Python recursion: the task list is an immutable linked list of cell
 and backtracking costs nothing to set up. A choice point is pushed only while a compound
 task has methods left to try; methods are evaluated lazily, one at a time.
 
+A method returns one decomposition (a list of subtasks) or several, as an iterator of
+such lists (a generator, say one decomposition per binding of a free variable). The
+iterator is pulled for its first decomposition and kept in the choice point; backtracking
+pulls its next one before moving on to the task's next method, so the iterator is never
+advanced further than the search needs.
+
 The same loop serves offline planning (:func:`find_plan`, :func:`decompose`: run to the
 end) and online planning (:func:`seek_first_action`: stop at the first applicable action,
 which the R-HTN agent then checks against its directives).
@@ -19,7 +25,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rhtn.errors import BudgetExceeded, DomainError
-from rhtn.htn.domain import Domain
+from rhtn.htn.domain import Domain, Method
 from rhtn.htn.tasks import Task, check_task, is_task
 
 Cell = tuple[Task, Any, Any]
@@ -114,7 +120,9 @@ def find_plan(
     """Plan offline: the list of ground actions achieving ``tasks`` from ``state``.
 
     Returns ``[]`` when there is nothing to do and ``None`` when no plan exists. Methods
-    are tried in registration order with full chronological backtracking. Raises
+    are tried in registration order with full chronological backtracking; a method that
+    returns an iterator of subtask lists has its decompositions tried one at a time, in
+    the order it yields them, before the task's next method. Raises
     :class:`~rhtn.errors.BudgetExceeded` when ``max_expansions`` (task expansions) or
     ``time_limit`` (seconds) runs out, and :class:`~rhtn.errors.DomainError` on a
     malformed domain.
@@ -200,11 +208,13 @@ def _search(
     deadline = started + time_limit if time_limit is not None else None
     plan: list[Task] = []
     nodes: list[Node] = []
-    # Choice point: (task, parent, rest, state, plan length, node count, next method index).
+    # Choice point: (task, parent, rest, state, plan length, node count, next method index,
+    # and None or the (method, iterator) whose further decompositions come first).
     choices: list[tuple[Any, ...]] = []
     expansions = 0
     next_check = _TIME_CHECK_EVERY
-    # (task, parent, rest, method index) of a compound task to resume after backtracking.
+    # (task, parent, rest, method index, pending) of a compound task to resume after
+    # backtracking.
     resume: tuple[Any, ...] | None = None
 
     while True:
@@ -249,9 +259,34 @@ def _search(
                 raise _undeclared(domain, task, parent)
             index = 0
         else:
-            task, parent, rest, index = resume
+            task, parent, rest, index, pending = resume
             resume = None
             task_methods = methods[task[0]]
+            if pending is not None:
+                # A method that yields its decompositions lazily: its next one comes before
+                # the task's next method.
+                expansions += 1
+                if expansions > limit:
+                    raise BudgetExceeded(
+                        "max_expansions", limit, limit, time.perf_counter() - started
+                    )
+                if deadline is not None and expansions >= next_check:
+                    next_check = expansions + _TIME_CHECK_EVERY
+                    now = time.perf_counter()
+                    if now > deadline:
+                        assert time_limit is not None
+                        raise BudgetExceeded("time_limit", time_limit, expansions, now - started)
+                method, alternatives = pending
+                subtasks = _pull(domain, method, task, alternatives)
+                if subtasks is not None:
+                    choices.append((task, parent, rest, state, len(plan), len(nodes), index,
+                                    pending))
+                    node = (task, method.name,
+                            parent if parent is None or parent[3] == serial else None, serial)
+                    if track_tree:
+                        nodes.append(node)
+                    cells = _push_subtasks(subtasks, node, rest, method, task)
+                    continue
 
         # Try the methods of a compound task, lazily, from ``index`` on.
         args = task[1:]
@@ -274,13 +309,20 @@ def _search(
             if subtasks is None or subtasks is False:
                 continue
             if type(subtasks) is not list:
-                raise DomainError(
-                    f"domain {domain.name!r}: method {method.name!r} of {task[0]!r} returned "
-                    f"{subtasks!r} for {task!r}; a method returns a list of tasks, or None "
-                    f"when it does not apply"
-                )
-            if index < count:
-                choices.append((task, parent, rest, state, len(plan), len(nodes), index))
+                if not hasattr(subtasks, "__next__"):
+                    raise DomainError(
+                        f"domain {domain.name!r}: method {method.name!r} of {task[0]!r} "
+                        f"returned {subtasks!r} for {task!r}; a method returns a list of "
+                        f"tasks, an iterator of such lists, or None when it does not apply"
+                    )
+                alternatives = subtasks
+                subtasks = _pull(domain, method, task, alternatives)
+                if subtasks is None:
+                    continue
+                choices.append((task, parent, rest, state, len(plan), len(nodes), index,
+                                (method, alternatives)))
+            elif index < count:
+                choices.append((task, parent, rest, state, len(plan), len(nodes), index, None))
             # Online, a node never points at an earlier decision's nodes: memory stays bounded
             # however long the agent runs.
             node = (task, method.name, parent if parent is None or parent[3] == serial else None,
@@ -303,12 +345,34 @@ def _search(
             del nodes[node_len:]
 
 
+def _pull(domain: Domain, method: Method, task: Task, alternatives: Any) -> list[Task] | None:
+    """The next decomposition of a method that yields them one at a time, or None at the end."""
+    for subtasks in alternatives:
+        if type(subtasks) is not list:
+            raise DomainError(
+                f"domain {domain.name!r}: method {method.name!r} of {task[0]!r} yielded "
+                f"{subtasks!r} for {task!r}; each decomposition it yields is a list of tasks"
+            )
+        return subtasks
+    return None
+
+
+def _push_subtasks(subtasks: list[Task], node: Node, rest: Any, method: Method, task: Task) -> Any:
+    """The task list ``subtasks`` then ``rest``, each subtask checked and tied to ``node``."""
+    cells = rest
+    for sub in reversed(subtasks):
+        if not is_task(sub):
+            check_task(sub, f"the result of method {method.name!r} for {task!r}")
+        cells = (sub, node, cells)
+    return cells
+
+
 def _backtrack(choices: list[tuple[Any, ...]]) -> tuple[Any, ...] | None:
     """Pop the newest choice point: (cells, state, plan length, node count, resume tuple)."""
     if not choices:
         return None
-    task, parent, rest, state, plan_len, node_len, index = choices.pop()
-    return None, state, plan_len, node_len, (task, parent, rest, index)
+    task, parent, rest, state, plan_len, node_len, index, pending = choices.pop()
+    return None, state, plan_len, node_len, (task, parent, rest, index, pending)
 
 
 def _undeclared(domain: Domain, task: Task, parent: Any) -> DomainError:
