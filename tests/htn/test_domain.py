@@ -5,6 +5,8 @@ from __future__ import annotations
 import pytest
 
 import rhtn
+from rhtn.errors import DomainError
+from rhtn.htn.domain import Domain
 
 
 def test_decorators_register_under_the_function_name_or_an_explicit_one():
@@ -107,3 +109,20 @@ def test_a_directive_name_is_declared_once():
     d.directive("x")(lambda s, a: False)
     with pytest.raises(rhtn.DomainError, match="already has a directive 'x'"):
         d.directive("x")(lambda s, a: False)
+
+
+def test_an_action_that_is_not_a_function_is_refused_when_added():
+    with pytest.raises(DomainError, match="the action 'x' must be a function, not 5"):
+        Domain("d").add_action(5, name="x")  # type: ignore[arg-type]
+
+
+def test_a_method_that_is_not_a_function_is_refused_when_added():
+    with pytest.raises(DomainError, match="method of 't' must be a function, not 'nope'"):
+        Domain("d").add_method("t", "nope")  # type: ignore[arg-type]
+
+
+def test_a_second_action_of_the_same_name_is_refused_instead_of_replacing_the_first():
+    d = Domain("d")
+    d.add_action(lambda s: s, name="go")
+    with pytest.raises(DomainError, match="domain 'd' already has an action 'go'"):
+        d.add_action(lambda s: s + 1, name="go")

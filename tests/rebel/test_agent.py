@@ -296,3 +296,35 @@ def test_a_boxed_in_agent_stops_and_its_decision_says_so():
 def test_a_nonadaptive_abandonment_is_not_a_stop():
     agent, state = agent3(rhtn.Nonadaptive())
     assert not agent.decide(state).stopped
+
+
+def _forever_domain() -> rhtn.Domain:
+    d = rhtn.Domain("forever")
+    d.add_action(lambda s: s, name="noop")
+    d.add_method("loop", lambda s: [("loop",)])  # never reaches an action
+    return d
+
+
+@pytest.mark.parametrize("policy", [rhtn.Compliant(), rhtn.Nonadaptive()])
+def test_a_domain_that_recurses_forever_runs_out_of_the_default_budget(policy):
+    from rhtn.errors import BudgetExceeded
+    from rhtn.limits import DEFAULT_DECISION_EXPANSIONS
+
+    agent = rhtn.Agent(_forever_domain(), policy, tasks=[("loop",)])
+    with pytest.raises(BudgetExceeded, match=f"max_expansions={DEFAULT_DECISION_EXPANSIONS}"):
+        agent.decide(0)
+
+
+@pytest.mark.parametrize("bad", [-1, 0, 1.5, True, "10"])
+def test_an_agent_refuses_a_nonsense_expansion_budget(bad):
+    with pytest.raises(rhtn.ConfigError, match="max_expansions must be a whole number"):
+        rhtn.Agent(_forever_domain(), rhtn.Compliant(), max_expansions=bad)
+
+
+def test_a_repair_returning_an_undeclared_task_is_blamed_on_the_repair():
+    from rhtn.errors import DomainError
+
+    agent, state = agent3(rhtn.Adaptive())
+    agent.domain.repair_effect(lambda discrepancy, s, tasks: [("teleport", 3)])
+    with pytest.raises(DomainError, match=r"repairTaskListEffect.*\('teleport', 3\)"):
+        agent.decide(state)

@@ -99,8 +99,15 @@ class Domain:
         return register
 
     def add_action(self, fn: ActionFn, name: str | None = None) -> None:
-        """Register ``fn`` as the action ``name`` (default: the function's name)."""
+        """Register ``fn`` as the action ``name`` (default: the function's name).
+
+        Raises :class:`~rhtn.errors.DomainError` for an ``fn`` that is not callable, a
+        name already given to an action or a compound task.
+        """
+        _check_callable(fn, "action", name)
         name = _checked_name(name if name is not None else fn.__name__, "action")
+        if name in self.actions:
+            raise DomainError(f"domain {self.name!r} already has an action {name!r}")
         if name in self.methods:
             raise DomainError(
                 f"domain {self.name!r}: {name!r} is already a compound task; it cannot also be "
@@ -137,8 +144,13 @@ class Domain:
         return register
 
     def add_method(self, task: str, fn: MethodFn, name: str | None = None) -> None:
-        """Append ``fn`` to the methods of ``task`` (it is tried after those already there)."""
+        """Append ``fn`` to the methods of ``task`` (it is tried after those already there).
+
+        Raises :class:`~rhtn.errors.DomainError` for an ``fn`` that is not callable or a
+        ``task`` that is already an action.
+        """
         task = _checked_name(task, "task")
+        _check_callable(fn, f"method of {task!r}", name)
         if task in self.actions:
             raise DomainError(
                 f"domain {self.name!r}: {task!r} is already an action; it cannot also have methods"
@@ -218,6 +230,12 @@ class Domain:
         """
         self.repair_effect_fn = fn
         return fn
+
+
+def _check_callable(fn: object, what: str, name: str | None) -> None:
+    if not callable(fn):
+        label = f" {name!r}" if name is not None else ""
+        raise DomainError(f"the {what}{label} must be a function, not {fn!r}")
 
 
 def _checked_name(name: object, what: str) -> str:

@@ -17,6 +17,7 @@ from rhtn.errors import ConfigError, DomainError, RepairLoopError
 from rhtn.htn.domain import Domain
 from rhtn.htn.planner import FirstAction, from_cells, seek_first_action, to_cells
 from rhtn.htn.tasks import Task, check_task
+from rhtn.limits import DEFAULT_DECISION_EXPANSIONS, check_max_expansions
 from rhtn.rebel.decision import (
     ABANDON,
     ABANDONED,
@@ -45,7 +46,10 @@ class Agent:
         tasks: the initial task list.
         max_repairs: how many times one decision may change the task list before
             :class:`~rhtn.errors.RepairLoopError` is raised (a repair that never settles).
-        max_expansions: a per-decision planning budget, or None.
+        max_expansions: the planning budget of one decision, in task expansions
+            (default :data:`rhtn.limits.DEFAULT_DECISION_EXPANSIONS`, so a domain that
+            recurses forever raises :class:`~rhtn.errors.BudgetExceeded` instead of
+            hanging); None for no bound.
         lookahead: how many actions ahead to check for projected D-discrepancies: the
             agent decomposes its task list ``lookahead`` actions ahead without executing
             them and checks every projected state ``pi_k(s)``, ``k = 1..lookahead``
@@ -69,7 +73,7 @@ class Agent:
         name: Any = None,
         tasks: Sequence[Task] = (),
         max_repairs: int = 100,
-        max_expansions: int | None = None,
+        max_expansions: int | None = DEFAULT_DECISION_EXPANSIONS,
         lookahead: int = 1,
     ) -> None:
         if not isinstance(lookahead, int) or lookahead < 1:
@@ -79,7 +83,7 @@ class Agent:
         self.policy.check(domain)
         self.name = name
         self.max_repairs = max_repairs
-        self.max_expansions = max_expansions
+        self.max_expansions = check_max_expansions(max_expansions)
         self.lookahead = lookahead
         self._cells: Any = None
         self._serial = 0
@@ -157,6 +161,7 @@ class Agent:
                     new_tasks = list(response.tasks) if not isinstance(response, list) else [
                         check_task(t, "the policy's repair") for t in response
                     ]
+                    self._check_declared(new_tasks, discrepancy)
                     replacement = getattr(response, "replacement", None)
                     if new_tasks != tasks:
                         events.append(_event(
@@ -175,6 +180,22 @@ class Agent:
             f"one decision without settling; last events: "
             + "; ".join(e.sentence(self.name, self.domain.format_task) for e in events[-3:])
         )
+
+    def _check_declared(self, tasks: list[Task], discrepancy: Discrepancy) -> None:
+        """Refuse a repaired task list naming a task the domain does not declare.
+
+        The planner would find it later and could only blame "the initial task list".
+        """
+        for task in tasks:
+            if not self.domain.declares(task[0]):
+                repair = "repairTaskListState" if discrepancy.kind == IMMEDIATE else (
+                    "repairTaskListEffect")
+                raise DomainError(
+                    f"domain {self.domain.name!r}: the repair ({repair}, policy "
+                    f"{self.policy!r}) of the {discrepancy.kind} D-discrepancy on "
+                    f"{discrepancy.action!r} returned the task {task!r}, which is neither an "
+                    f"action nor a compound task with methods"
+                )
 
     def explain(self, decision: Decision) -> str:
         """The decision as a sentence, with this agent's domain's task names."""
