@@ -18,6 +18,7 @@ which the R-HTN agent then checks against its directives).
 
 from __future__ import annotations
 
+import inspect
 import sys
 import time
 from collections.abc import Iterable, Sequence
@@ -27,6 +28,7 @@ from typing import Any
 from rhtn.errors import BudgetExceeded, DomainError
 from rhtn.htn.domain import Domain, Method
 from rhtn.htn.tasks import Task, check_task, is_task
+from rhtn.limits import check_max_expansions, check_time_limit
 
 Cell = tuple[Task, Any, Any]
 """One cell of the task list: ``(task, parent_node, next_cell)``; ``None`` is the empty list."""
@@ -34,7 +36,6 @@ Cell = tuple[Task, Any, Any]
 Node = tuple[Task, "str | None", Any, int]
 """A decomposition-tree node: ``(task, method name or None for an action, parent, serial)``."""
 
-_TIME_CHECK_EVERY = 1024
 
 
 def to_cells(tasks: Iterable[Task], parent: Any = None, rest: Any = None) -> Any:
@@ -203,6 +204,8 @@ def _search(
     actions = domain.actions
     methods = domain.methods
     state_type = type(state)
+    max_expansions = check_max_expansions(max_expansions)
+    time_limit = check_time_limit(time_limit)
     limit = max_expansions if max_expansions is not None else sys.maxsize
     started = time.perf_counter()
     deadline = started + time_limit if time_limit is not None else None
@@ -212,7 +215,6 @@ def _search(
     # and None or the (method, iterator) whose further decompositions come first).
     choices: list[tuple[Any, ...]] = []
     expansions = 0
-    next_check = _TIME_CHECK_EVERY
     # (task, parent, rest, method index, pending) of a compound task to resume after
     # backtracking.
     resume: tuple[Any, ...] | None = None
@@ -229,7 +231,13 @@ def _search(
             fn = actions.get(name)
             if fn is not None:
                 expansions += 1
-                new_state = fn(state, *task[1:])
+                try:
+                    new_state = fn(state, *task[1:])
+                except TypeError:
+                    _check_arity(domain, "action", name, fn, state, task, parent)
+                    raise
+                if deadline is not None and time.perf_counter() > deadline:
+                    raise _out_of_time(time_limit, expansions, started)
                 if new_state is not None and new_state is not False:
                     if new_state is True or (
                         type(new_state) is not state_type and not isinstance(new_state, state_type)
@@ -270,14 +278,10 @@ def _search(
                     raise BudgetExceeded(
                         "max_expansions", limit, limit, time.perf_counter() - started
                     )
-                if deadline is not None and expansions >= next_check:
-                    next_check = expansions + _TIME_CHECK_EVERY
-                    now = time.perf_counter()
-                    if now > deadline:
-                        assert time_limit is not None
-                        raise BudgetExceeded("time_limit", time_limit, expansions, now - started)
                 method, alternatives = pending
                 subtasks = _pull(domain, method, task, alternatives)
+                if deadline is not None and time.perf_counter() > deadline:
+                    raise _out_of_time(time_limit, expansions, started)
                 if subtasks is not None:
                     choices.append((task, parent, rest, state, len(plan), len(nodes), index,
                                     pending))
@@ -297,15 +301,17 @@ def _search(
                 raise BudgetExceeded(
                     "max_expansions", limit, limit, time.perf_counter() - started
                 )
-            if deadline is not None and expansions >= next_check:
-                next_check = expansions + _TIME_CHECK_EVERY
-                now = time.perf_counter()
-                if now > deadline:
-                    assert time_limit is not None  # deadline is set only from a time_limit
-                    raise BudgetExceeded("time_limit", time_limit, expansions, now - started)
             method = task_methods[index]
             index += 1
-            subtasks = method.fn(state, *args)
+            try:
+                subtasks = method.fn(state, *args)
+            except TypeError:
+                _check_arity(domain, f"method {method.name!r} of", task[0], method.fn, state,
+                             task, parent)
+                raise
+            # After every call, not every n expansions: one slow method is enough to overrun.
+            if deadline is not None and time.perf_counter() > deadline:
+                raise _out_of_time(time_limit, expansions, started)
             if subtasks is None or subtasks is False:
                 continue
             if type(subtasks) is not list:
@@ -373,6 +379,32 @@ def _backtrack(choices: list[tuple[Any, ...]]) -> tuple[Any, ...] | None:
         return None
     task, parent, rest, state, plan_len, node_len, index, pending = choices.pop()
     return None, state, plan_len, node_len, (task, parent, rest, index, pending)
+
+
+def _out_of_time(time_limit: float | None, expansions: int, started: float) -> BudgetExceeded:
+    assert time_limit is not None  # a deadline is set only from a time_limit
+    return BudgetExceeded("time_limit", time_limit, expansions, time.perf_counter() - started)
+
+
+def _check_arity(
+    domain: Domain, what: str, name: str, fn: Any, state: Any, task: Task, parent: Any
+) -> None:
+    """Raise a DomainError naming ``task`` when ``fn`` cannot take its arguments at all.
+
+    Called only after ``fn`` raised a TypeError, which may come from inside its body
+    instead: then this returns and the caller re-raises the original error.
+    """
+    try:
+        inspect.signature(fn).bind(state, *task[1:])
+    except TypeError as err:
+        origin = "the initial task list" if parent is None else (
+            f"method {parent[1]!r} for {parent[0]!r}")
+        raise DomainError(
+            f"domain {domain.name!r}: {what} {name!r} cannot take the {len(task) - 1} "
+            f"argument{'s' if len(task) != 2 else ''} of {task!r} (from {origin}): {err}"
+        ) from None
+    except ValueError:
+        return  # no signature to inspect (a builtin): keep the original error
 
 
 def _undeclared(domain: Domain, task: Task, parent: Any) -> DomainError:
