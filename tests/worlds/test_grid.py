@@ -15,6 +15,7 @@ from rhtn.worlds.grid import (
     lay_out,
     manhattan,
     neighbour,
+    occupied,
     square_capacity,
     step_towards,
 )
@@ -145,3 +146,29 @@ def test_a_state_copies_only_the_agent_cells():
     assert moved.board is board and moved.goals is state.goals
     assert moved.cells == ((0, 0), (2, 1)) and state.cells == ((0, 0), (1, 1))
     assert state.goal_cell(0) == (5, 5) and state.goal_cell(1) is None
+
+
+def test_placement_looks_up_an_occupied_index_with_the_same_answers_as_a_scan():
+    rng = random.Random(5)
+    for trial in range(30):
+        board = lay_out(rng, width=12, height=9, goals=3, hazards=4, size=1 + trial % 3,
+                        gap=trial % 2, what="zones", settings="zones")
+        cells = [(int(rng.random() * 12), int(rng.random() * 9)) for _ in range(trial * 2)]
+        index = occupied(cells)
+        assert len(index) <= len(cells)
+        for y in range(-1, 10):
+            for x in range(-1, 13):
+                assert board.fits(x, y, index) == board.fits(x, y, tuple(cells)), (trial, x, y)
+
+
+def test_a_respawn_draws_the_same_place_with_the_index_as_with_a_scan():
+    def places(protected_of: type) -> list[tuple[int, int] | None]:
+        rng = random.Random(11)
+        board = lay_out(rng, width=20, height=20, goals=7, hazards=30, size=2, gap=1,
+                        what="zones", settings="zones")
+        cells = [(x, x) for x in range(20)] + [(19 - x, x) for x in range(20)]
+        for k in range(30):
+            board.respawn(k, rng, protected_of(cells))
+        return list(board.hazards)
+
+    assert places(occupied) == places(tuple)

@@ -19,7 +19,7 @@ uniform for any grid a screen can show.
 from __future__ import annotations
 
 import random
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Collection, Iterable, Mapping, Sequence
 from types import MappingProxyType
 
 from rhtn.errors import ConfigError
@@ -42,6 +42,19 @@ PLACE_TRIES = 64
 
 LAYOUT_TRIES = 10
 """Whole maps drawn before a configuration is declared impossible to lay out."""
+
+# The collections Board.fits looks cells up in instead of scanning (exact types: a
+# subclass check on every placement try would cost more than it saves).
+_SETS = (set, frozenset)
+
+
+def occupied(cells: Iterable[Cell]) -> frozenset[Cell]:
+    """The index of occupied cells a hazard must not cover: built once, looked up in O(1).
+
+    >>> sorted(occupied([(1, 2), (1, 2), (0, 0)]))
+    [(0, 0), (1, 2)]
+    """
+    return frozenset(cells)
 
 
 def neighbour(cell: Cell, move: str, width: int, height: int) -> Cell | None:
@@ -116,6 +129,7 @@ class Board:
     """
 
     __slots__ = (
+        "_square",
         "gap",
         "goal_at",
         "goal_cells",
@@ -146,6 +160,8 @@ class Board:
         self.goal_at: dict[Cell, int] = {cell: i for i, cell in enumerate(self.goal_cells)}
         self.size = size
         self.gap = gap
+        # The offsets of a square's cells from its corner, for the occupied-cell lookups.
+        self._square = tuple((dx, dy) for dy in range(size) for dx in range(size))
         self.ids = tuple(HazardId(k) for k in range(hazards))
         self.hazards: list[Cell | None] = [None] * hazards
         self.hazard_at: list[list[HazardId | None]] = [[None] * width for _ in range(height)]
@@ -170,19 +186,29 @@ class Board:
         s = self.size
         return [(x, y) for y in range(y0, y0 + s) for x in range(x0, x0 + s)]
 
-    def fits(self, x: int, y: int, protected: Iterable[Cell] = ()) -> bool:
+    def fits(self, x: int, y: int, protected: Collection[Cell] = ()) -> bool:
         """True when a hazard may have its top-left corner at ``(x, y)``.
 
         The square must lie on the grid, keep the gap rule with every hazard on the map,
         and cover none of the ``protected`` cells (the agents, or the start at episode
         start). To test a new place for a hazard already on the map, :meth:`lift` it first.
+
+        Given ``protected`` as a set or frozenset (the simulator's index of occupied
+        cells, :func:`occupied`), a try looks up the square's own ``size * size`` cells
+        in it, so it costs the same however many agents there are; any other collection
+        is scanned cell by cell. Both ways give the same answer.
         """
         s = self.size
         if x < 0 or y < 0 or x + s > self.width or y + s > self.height:
             return False
-        for ax, ay in protected:
-            if x <= ax < x + s and y <= ay < y + s:
-                return False
+        if type(protected) in _SETS:
+            for dx, dy in self._square:
+                if (x + dx, y + dy) in protected:
+                    return False
+        else:
+            for ax, ay in protected:
+                if x <= ax < x + s and y <= ay < y + s:
+                    return False
         g = self.gap
         x_lo = x - g if x > g else 0
         x_hi = x + s + g
@@ -212,7 +238,7 @@ class Board:
         self.hazards[k] = None
 
     def random_place(
-        self, rng: random.Random, protected: Sequence[Cell] = (), avoid: Cell | None = None
+        self, rng: random.Random, protected: Collection[Cell] = (), avoid: Cell | None = None
     ) -> Cell | None:
         """A uniformly random corner where a new hazard :meth:`fits`, other than ``avoid``.
 
@@ -241,8 +267,11 @@ class Board:
             return None
         return valid[int(draw() * len(valid))]
 
-    def respawn(self, k: int, rng: random.Random, protected: Sequence[Cell]) -> bool:
-        """Move hazard ``k`` to a new random valid place; False when there is none (it stays)."""
+    def respawn(self, k: int, rng: random.Random, protected: Collection[Cell]) -> bool:
+        """Move hazard ``k`` to a new random valid place; False when there is none (it stays).
+
+        ``protected`` is best an :func:`occupied` index, for a cost flat in agents.
+        """
         old = self.hazards[k]
         if old is None:
             return False

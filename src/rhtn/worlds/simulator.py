@@ -26,7 +26,7 @@ from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
 from rhtn.worlds.config import _Config, check_names
 from rhtn.worlds.goals import goal_color, goal_name
-from rhtn.worlds.grid import Board, Cell, GridState
+from rhtn.worlds.grid import Board, Cell, GridState, occupied
 from rhtn.worlds.strategies import Strategy
 from rhtn.worlds.streams import Streams, check_seed
 
@@ -239,12 +239,12 @@ class GridWorld:
             return
         coin = self.streams.respawn.random
         board = self.board
-        protected: tuple[Cell, ...] | None = None
+        protected: frozenset[Cell] | None = None
         for k, corner in enumerate(board.hazards):
             if coin() >= p or corner is None:
                 continue
-            if protected is None:
-                protected = tuple(set(self.state.cells))
+            if protected is None:  # built once a tick, so a placement try is O(1) in agents
+                protected = occupied(self.state.cells)
             board.respawn(k, self.streams.place, protected)
 
     def _check_agent(self, agent: int) -> None:
