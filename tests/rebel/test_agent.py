@@ -8,6 +8,7 @@ import pytest
 
 import rhtn
 from gridworld import make_domain, parse
+from rhtn.htn.planner import from_cells
 from rhtn.rebel.decision import ABANDONED, ACTED, FAILED, IDLE
 
 # Agent 3 ('D') is sent to the goal at the lower left; stepping down enters the red zone.
@@ -328,3 +329,18 @@ def test_a_repair_returning_an_undeclared_task_is_blamed_on_the_repair():
     agent.domain.repair_effect(lambda discrepancy, s, tasks: [("teleport", 3)])
     with pytest.raises(DomainError, match=r"repairTaskListEffect.*\('teleport', 3\)"):
         agent.decide(state)
+
+
+def test_a_discrepancy_carries_the_undecomposed_task_list_and_the_lookahead():
+    # A plan-based repair backtracks into the decomposition, so it needs the list before it.
+    seen = []
+    d = rhtn.Domain("line")
+    d.add_action(lambda x: x + 1, name="right")
+    d.add_method("go", lambda x, g: [("right",), ("go", g)] if x < g else None)
+    d.directive("wall")(lambda x, agent: x == 2)
+    d.repair_state(lambda disc, s, tasks: None)
+    d.repair_effect(lambda disc, s, tasks: seen.append(disc))
+    agent = rhtn.Agent(d, rhtn.Adaptive(), tasks=[("go", 5)], lookahead=1)
+    agent.decide(1)
+    (disc,) = seen
+    assert from_cells(disc.pending) == [("go", 5)] and disc.lookahead == 1

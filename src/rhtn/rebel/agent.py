@@ -212,7 +212,8 @@ class Agent:
                 witness = directive.predicate(checked, self.name)
                 if not witness:
                     continue
-                discrepancy = Discrepancy(kind, directive, witness, self.name, action)
+                discrepancy = Discrepancy(kind, directive, witness, self.name, action,
+                                          pending=self._cells, lookahead=self.lookahead)
                 by = self._overridden_by(directive.name, _chain(found.node))
                 if by is None:
                     return discrepancy
@@ -243,7 +244,8 @@ class Agent:
                 if not witness:
                     continue
                 discrepancy = Discrepancy(PROJECTED, directive, witness, self.name,
-                                          action, depth, ahead.action)
+                                          action, depth, ahead.action,
+                                          pending=self._cells, lookahead=self.lookahead)
                 by = self._overridden_by(directive.name, chain)
                 if by is None:
                     return discrepancy

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from rhtn.htn.tasks import Task
@@ -61,6 +61,11 @@ class Discrepancy:
     With lookahead (``Agent(lookahead=n)``), ``depth`` is how many actions ahead the
     violation lies (1: right after ``action``) and ``trigger`` the action whose result
     violates it (``action`` itself at depth 1).
+
+    ``pending`` is the agent's task list as the decision began decomposing it (a linked
+    list of cells, :func:`rhtn.htn.planner.to_cells`) and ``lookahead`` the agent's
+    lookahead, so that a plan-based repair (:mod:`rhtn.rebel.plan_repair`) can backtrack
+    into the decomposition itself rather than patch the decomposed list.
     """
 
     kind: str
@@ -70,6 +75,8 @@ class Discrepancy:
     action: Task
     depth: int = 1
     trigger: Task | None = None
+    pending: Any = field(default=None, compare=False, repr=False)
+    lookahead: int = 1
 
     @property
     def projected(self) -> bool:
