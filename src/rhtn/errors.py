@@ -38,3 +38,29 @@ class RepairLoopError(RhtnError):
 
 class ConfigError(RhtnError, ValueError):
     """A configuration or argument that cannot be satisfied or makes no sense."""
+
+
+class HDDLError(RhtnError, ValueError):
+    """An HDDL domain or problem that cannot be read: a syntax error or an undeclared name.
+
+    The message names the file, the line (and, for a syntax error, the column) and what
+    was expected or what is wrong, as ``file:line:column: message``.
+
+    Attributes:
+        filename: the file's name (``<domain>`` or ``<problem>`` for text).
+        line: the 1-based line, or 0 when no place applies.
+        column: the 1-based column, or 0 when only the line is known.
+        reason: the message without the place.
+    """
+
+    def __init__(self, reason: str, filename: str = "", line: int = 0, column: int = 0) -> None:
+        self.filename = filename
+        self.line = line
+        self.column = column
+        self.reason = reason
+        place = filename
+        if line:
+            place += f":{line}"
+            if column:
+                place += f":{column}"
+        super().__init__(f"{place}: {reason}" if place else reason)
