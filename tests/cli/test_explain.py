@@ -8,6 +8,7 @@ import sys
 
 import pytest
 
+from episode_traces import oreschu_records
 from rhtn.cli import main
 
 
@@ -49,21 +50,24 @@ def test_a_nonadaptive_abandonment_is_explained(tmp_path, capsys):
     assert "abandoned its task" in out
 
 
+_EPISODE = json.dumps(oreschu_records()[0])
+_TICK = json.dumps(oreschu_records()[1])
+
+
 @pytest.mark.parametrize(
     ("lines", "message"),
     [
         (["{not json"], "line 1: not valid JSON"),
-        (['{"type": "tick", "tick": 0}'], "line 1: the first record must be the 'episode'"),
-        (['{"type": "episode"}', "[1, 2]"], "line 2: a trace record is a JSON object"),
-        (['{"type": "episode"}', '{"type": "decision", "tick": "3"}'],
-         "line 2: a 'decision' record needs an integer 'tick'"),
-        (['{"type": "episode"}', "", '{"type": "decision", "tick": 3, "sentence": "x"}'],
-         "line 3: a 'decision' record needs a list of 'events'"),
-        (['{"type": "episode"}',
-          '{"type": "decision", "tick": 3, "sentence": "x", "events": [{"kind": "later"}]}'],
-         "line 2: event 0 of the decision needs a 'kind'"),
-        (['{"type": "episode"}', '{"type": "tick", "tick": null}'],
-         "line 2: a 'tick' record needs an integer 'tick'"),
+        (['{"type": "tick", "tick": 0}'], "line 1: the first record must be the episode"),
+        ([_EPISODE, "[1, 2]"], "line 2: a trace record is a JSON object"),
+        ([_EPISODE, _TICK, '{"type": "decision", "tick": "3"}'],
+         "line 3: decision record: field 'tick' must be an integer >= 0 or null"),
+        ([_EPISODE, "", _TICK, '{"type": "decision", "tick": 3, "agent": 0, "status": "acted",'
+          ' "action": null, "sentence": "x"}'],
+         "line 4: decision record: field 'events' is missing"),
+        ([_EPISODE, '{"type": "tick", "tick": null}'],
+         "line 2: tick record: field 'tick' must be an integer >= 0, got null"),
+        ([_EPISODE], "no tick record"),
         ([], "empty trace"),
     ],
 )

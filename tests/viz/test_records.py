@@ -91,7 +91,7 @@ def _decision_with_events(records):
     [
         (mutate(None, lambda rs: rs.pop(0)), "record 1: the first record must be the episode"),
         (mutate(None, lambda rs: rs.insert(3, rs[0])), "record 4: a second episode record"),
-        (mutate(0, lambda r: r.update(height=0)), "field 'height' must be an integer >= 1, got 0"),
+        (mutate(0, lambda r: r.update(height=0)), "'height' must be an integer from 1 to 1000"),
         (mutate(0, lambda r: r.update(seed=True)), "field 'seed' must be an integer, got true"),
         (mutate(0, lambda r: r.update(start=[1])), "field 'start' must be [x, y]"),
         (mutate(0, lambda r: r["goals"][1].pop("color")), "field 'goals[1].color' is missing"),

@@ -13,6 +13,7 @@ gold cell) in its own colour, each agent with its id and the path it has taken s
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from rhtn.errors import ConfigError
@@ -59,13 +60,22 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     """Play (or read) the episode, then write the requested pictures."""
+    from rhtn.limits import check_image_size
     from rhtn.viz.images import resolve_tick, write_gif, write_png
 
     if not args.out and not args.gif:
         raise ConfigError("nothing to write: give --out FILE.png, --gif FILE.gif or both")
     if args.cell_px < 8:
         raise ConfigError(f"--cell-px must be at least 8, got {args.cell_px}")
+    if args.out and args.gif and _same_file(args.out, args.gif):
+        raise ConfigError(f"--out and --gif name the same file {args.out}")
+    if args.from_trace and any(
+        _same_file(args.from_trace, out) for out in (args.out, args.gif) if out
+    ):
+        raise ConfigError(f"the picture would overwrite the trace {args.from_trace}")
     trace = _episode(args)
+    width, height = trace.episode["width"], trace.episode["height"]
+    check_image_size(width, height, args.cell_px, frames=len(trace.ticks) if args.gif else 1)
     if args.out:
         index = resolve_tick(trace, args.tick)
         path = write_png(trace, args.out, tick=trace.ticks[index]["tick"], cell_px=args.cell_px)
@@ -76,6 +86,10 @@ def main(args: argparse.Namespace) -> int:
         path = write_gif(trace, args.gif, cell_px=args.cell_px, frame_ms=args.frame_ms)
         print(f"wrote {path} ({len(trace.ticks)} frames)")
     return 0
+
+
+def _same_file(a: str, b: str) -> bool:
+    return Path(a).resolve() == Path(b).resolve()
 
 
 def _episode(args: argparse.Namespace) -> EpisodeTrace:
@@ -90,12 +104,15 @@ def _episode(args: argparse.Namespace) -> EpisodeTrace:
         return load_trace(args.from_trace)
     if not args.world:
         raise ConfigError("give a WORLD to play (oreschu or monster) or --from-trace TRACE")
+    from rhtn.limits import check_image_size
     from rhtn.worlds import run_episode
-    from rhtn.worlds.config import settings_from_text
+    from rhtn.worlds.config import make_config, settings_from_text
 
     settings = settings_from_text(args.world, args.set)  # the parser rhtn run uses
     if "p" in settings:
         raise ConfigError("--set p=...: give the respawn probability with --p")
+    config = make_config(args.world, **settings)
+    check_image_size(config.width, config.height, args.cell_px)  # before playing it
     result = run_episode(
         args.world, agent=args.agent, p=args.p, seed=args.seed, record=True, **settings
     )

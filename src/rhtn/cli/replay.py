@@ -32,10 +32,10 @@ def main(args: argparse.Namespace) -> int:
     from rhtn.viz.records import load_trace
     from rhtn.viz.replay import write_page
 
-    trace = load_trace(args.trace)
     out = Path(args.out) if args.out else Path(args.trace).with_suffix(".html")
     if out.resolve() == Path(args.trace).resolve():
         raise ConfigError(f"--out {out} would overwrite the trace itself")
+    trace = load_trace(args.trace)
     write_page(trace, out)
     events = sum(len(record["events"]) for _, record in trace.decisions)
     print(

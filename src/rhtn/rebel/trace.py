@@ -105,6 +105,8 @@ def _parse_line(path: Path, number: int, line: str) -> dict[str, Any]:
         raise TraceError(
             f"{path}, line {number}: not valid JSON ({err.msg} at column {err.colno})"
         ) from None
+    except RecursionError:
+        raise TraceError(f"{path}, line {number}: nested too deeply to read") from None
     if not isinstance(record, dict) or not isinstance(record.get("type"), str):
         raise TraceError(
             f"{path}, line {number}: a trace record is a JSON object with a string "

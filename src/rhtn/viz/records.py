@@ -1,22 +1,29 @@
-"""Episode traces as the pictures and the replay page read them (docs/trace-format.md).
+"""The one trace validator (docs/trace-format.md), and episode traces as pictures read them.
 
-:func:`load_trace` reads a JSON Lines trace and :func:`check_records` checks records
-(from a file or from ``run_episode(..., record=True)``) against the documented format,
-so that a malformed trace is refused with the line and the field that is wrong instead
-of drawing a wrong picture. Records of types the format does not describe are kept and
-otherwise ignored: worlds may add their own.
+:class:`TraceChecker` checks records one at a time, keeping only what later records are
+checked against, so that every reader shares one set of rules: :func:`scan_trace`
+streams a file of any size through it (``rhtn explain``), :func:`load_trace` reads a file
+of at most :data:`rhtn.limits.MAX_TRACE_BYTES` into an :class:`EpisodeTrace` (``rhtn
+replay``, ``rhtn render --from-trace``), and :func:`check_records` checks records from
+``run_episode(..., record=True)``. A malformed trace is refused with the line and the
+field that is wrong instead of drawing a wrong picture. Records of types the format does
+not describe are kept and otherwise ignored: worlds may add their own.
 """
 
 from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NoReturn
 
+from rhtn.limits import MAX_GRID_SIDE, MAX_TRACE_BYTES, MAX_TRACE_DEPTH
 from rhtn.rebel.trace import TraceError, iter_numbered
+
+#: The trace format version this rhtn reads and writes (the episode record's ``version``).
+TRACE_VERSION = 1
 
 AGENT_STATUSES = ("active", "reached", "abandoned", "stopped", "dead")
 DECISION_STATUSES = ("acted", "idle", "abandoned", "failed")
@@ -77,17 +84,40 @@ class EpisodeTrace:
 
 
 def load_trace(path: str | Path) -> EpisodeTrace:
-    """Read and check a JSON Lines trace file.
+    """Read and check a JSON Lines trace file of at most :data:`MAX_TRACE_BYTES`.
 
     Raises :class:`~rhtn.rebel.trace.TraceError` naming the file, the line and the field
-    that is wrong.
+    that is wrong, or the file's size when it is larger than the bound.
     """
-    records: list[dict[str, Any]] = []
-    lines: list[int] = []
+    try:
+        size = Path(path).stat().st_size
+    except OSError as err:
+        raise TraceError(f"cannot read trace {path}: {err.strerror}") from None
+    if size > MAX_TRACE_BYTES:
+        raise TraceError(
+            f"{path} is {size / 2**20:.1f} MiB, more than the {MAX_TRACE_BYTES // 2**20} MiB "
+            f"a trace may have to be drawn or replayed (rhtn explain reads any size)"
+        )
+    checker = TraceChecker(str(path))
+    collected = _Collected()
     for number, record in iter_numbered(path):
-        records.append(record)
-        lines.append(number)
-    return check_records(records, source=str(path), lines=lines)
+        collected.add(checker.check(record, f"{path}, line {number}"), record, checker)
+    checker.finish()
+    return collected.trace(checker)
+
+
+def scan_trace(path: str | Path) -> Iterator[tuple[int, dict[str, Any]]]:
+    """Yield ``(line number, record)`` of a trace file of any size, each checked in turn.
+
+    Memory stays bounded by one record: nothing but what later checks need is kept.
+    Raises :class:`~rhtn.rebel.trace.TraceError` at the first wrong record (after
+    yielding the ones before it) and at the end for a trace with no tick record.
+    """
+    checker = TraceChecker(str(path))
+    for number, record in iter_numbered(path):
+        checker.check(record, f"{path}, line {number}")
+        yield number, record
+    checker.finish()
 
 
 def check_records(
@@ -107,47 +137,100 @@ def check_records(
         place = f"line {lines[i]}" if lines is not None else f"record {i + 1}"
         return f"{source}, {place}" if source else place
 
-    if not records:
-        raise TraceError(f"{source or 'the trace'}: no records (an empty trace)")
-    episode: dict[str, Any] | None = None
-    ticks: list[dict[str, Any]] = []
-    decisions: list[tuple[int, dict[str, Any]]] = []
-    measures: dict[str, Any] | None = None
+    checker = TraceChecker(source)
+    collected = _Collected()
     for i, record in enumerate(records):
+        collected.add(checker.check(record, where(i)), record, checker)
+    checker.finish()
+    return collected.trace(checker)
+
+
+class TraceChecker:
+    """Checks the records of one trace in order, against docs/trace-format.md.
+
+    Call :meth:`check` on each record, then :meth:`finish`. Only the episode record and
+    the last tick number are kept, so a trace of any length is checked in bounded memory.
+    """
+
+    def __init__(self, source: str | None = None) -> None:
+        self.source = source
+        self.episode: dict[str, Any] | None = None
+        self.ticks = 0
+        self.last_tick: int | None = None
+        self.measures = False
+        self.records = 0
+
+    def check(self, record: Any, where: str) -> str:
+        """Check the next record (``where`` names it in messages); returns its type.
+
+        Raises:
+            TraceError: naming ``where``, the record's type and the field that is wrong.
+        """
+        first = self.records == 0
+        self.records += 1
         if not isinstance(record, dict) or not isinstance(record.get("type"), str):
-            raise TraceError(f"{where(i)}: a trace record is a JSON object with a string 'type'")
+            raise TraceError(f"{where}: a trace record is a JSON object with a string 'type'")
         kind = record["type"]
-        check = _Check(where(i), kind)
-        if i == 0 and kind != "episode":
-            raise TraceError(
-                f"{where(i)}: the first record must be the episode record, not {kind!r}"
-            )
+        check = _Check(where, kind)
+        if first and kind != "episode":
+            raise TraceError(f"{where}: the first record must be the episode record, not {kind!r}")
+        _check_values(check, record)  # depth and NaN first: later checks may recurse
         if kind == "episode":
-            if episode is not None:
-                raise TraceError(f"{where(i)}: a second episode record (one trace, one episode)")
+            if self.episode is not None:
+                raise TraceError(f"{where}: a second episode record (one trace, one episode)")
             _check_episode(check, record)
-            episode = record
+            self.episode = record
         elif kind == "tick":
-            assert episode is not None
-            _check_tick(check, record, episode)
-            if not ticks and record["tick"] != 0:
+            assert self.episode is not None
+            _check_tick(check, record, self.episode)
+            if self.last_tick is None and record["tick"] != 0:
                 check.fail("tick", f"must be 0 in the first tick record, got {record['tick']!r}")
-            if ticks and record["tick"] <= ticks[-1]["tick"]:
-                check.fail("tick", f"must grow: {record['tick']} after {ticks[-1]['tick']}")
-            ticks.append(record)
+            if self.last_tick is not None and record["tick"] <= self.last_tick:
+                check.fail("tick", f"must grow: {record['tick']} after {self.last_tick}")
+            self.last_tick = record["tick"]
+            self.ticks += 1
         elif kind == "decision":
-            assert episode is not None
-            _check_decision(check, record, episode)
-            decisions.append((max(len(ticks) - 1, 0), record))
+            assert self.episode is not None
+            _check_decision(check, record, self.episode)
         elif kind == "measures":
-            if measures is not None:
-                raise TraceError(f"{where(i)}: a second measures record (it comes once, last)")
-            measures = record
-        _check_finite(check, record, "")
-    if not ticks:
-        raise TraceError(f"{source or 'the trace'}: no tick record, so there is nothing to draw")
-    assert episode is not None
-    return EpisodeTrace(episode, ticks, decisions, measures, list(records))
+            if self.measures:
+                raise TraceError(f"{where}: a second measures record (it comes once, last)")
+            self.measures = True
+        return kind
+
+    def finish(self) -> None:
+        """Refuse a trace that ended without any record or without a tick record."""
+        if not self.records:
+            raise TraceError(f"{self.source or 'the trace'}: no records (an empty trace)")
+        if not self.ticks:
+            raise TraceError(
+                f"{self.source or 'the trace'}: no tick record, so there is nothing to draw"
+            )
+
+
+class _Collected:
+    """The records of a checked trace, split by type, to build an :class:`EpisodeTrace`."""
+
+    def __init__(self) -> None:
+        self.ticks: list[dict[str, Any]] = []
+        self.decisions: list[tuple[int, dict[str, Any]]] = []
+        self.measures: dict[str, Any] | None = None
+        self.records: list[dict[str, Any]] = []
+
+    def add(self, kind: str, record: dict[str, Any], checker: TraceChecker) -> None:
+        self.records.append(record)
+        if kind == "tick":
+            self.ticks.append(record)
+        elif kind == "decision":
+            self.decisions.append((max(len(self.ticks) - 1, 0), record))
+        elif kind == "measures":
+            self.measures = record
+
+    def trace(self, checker: TraceChecker) -> EpisodeTrace:
+        assert checker.episode is not None  # finish() passed: there were records
+        return EpisodeTrace(
+            checker.episode, self.ticks, self.decisions, self.measures, self.records
+        )
 
 
 class _Check:
@@ -175,11 +258,20 @@ class _Check:
             self.fail(name, f"must be a list, got {_show(value)}")
         return value
 
-    def integer(self, value: Any, name: str, low: int | None = None, *, none: bool = False) -> None:
+    def integer(
+        self, value: Any, name: str, low: int | None = None, *, none: bool = False,
+        high: int | None = None,
+    ) -> None:
         if none and value is None:
             return
-        if not _is_int(value) or (low is not None and value < low):
+        if (
+            not _is_int(value)
+            or (low is not None and value < low)
+            or (high is not None and value > high)
+        ):
             wanted = "an integer" if low is None else f"an integer >= {low}"
+            if high is not None:
+                wanted = f"an integer from {low} to {high}"
             self.fail(name, f"must be {wanted}{' or null' if none else ''}, got {_show(value)}")
 
     def number(self, value: Any, name: str) -> None:
@@ -222,16 +314,24 @@ class _Check:
 
 
 def _check_episode(c: _Check, record: dict[str, Any]) -> None:
-    c.integer(c.get(record, "version", "version"), "version", 1)
+    from rhtn.worlds import WORLDS
+
+    version = c.get(record, "version", "version")
+    c.integer(version, "version", 1)
+    if version != TRACE_VERSION:
+        c.fail("version", f"is {version}: this rhtn reads trace version {TRACE_VERSION}")
     for key in ("domain", "agent", "hazard_kind"):
         c.text(c.get(record, key, key), key)
+    if record["domain"] not in WORLDS:
+        c.fail("domain", f"names no known world: {_show(record['domain'])} (known: "
+               f"{', '.join(WORLDS)})")
     c.number(c.get(record, "p", "p"), "p")
     c.integer(c.get(record, "seed", "seed"), "seed")
     if "config" in record:
         c.obj(record["config"], "config")
     width, height = c.get(record, "width", "width"), c.get(record, "height", "height")
-    c.integer(width, "width", 1)
-    c.integer(height, "height", 1)
+    c.integer(width, "width", 1, high=MAX_GRID_SIDE)
+    c.integer(height, "height", 1, high=MAX_GRID_SIDE)
     c.cell(c.get(record, "start", "start"), "start", width, height)
     goals = c.items(c.get(record, "goals", "goals"), "goals")
     for g, goal in enumerate(goals):
@@ -338,16 +438,27 @@ def _check_decision(c: _Check, record: dict[str, Any], episode: dict[str, Any]) 
     c.text(c.get(record, "sentence", "sentence"), "sentence")
 
 
-def _check_finite(c: _Check, value: Any, name: str) -> None:
-    """Refuse NaN and infinities anywhere: Python reads them, but JSON (and the page) cannot."""
-    if isinstance(value, float) and not math.isfinite(value):
-        c.fail(name or "(record)", f"must be a finite number, got {value}")
-    elif isinstance(value, dict):
-        for key, item in value.items():
-            _check_finite(c, item, f"{name}.{key}" if name else str(key))
-    elif isinstance(value, list):
-        for k, item in enumerate(value):
-            _check_finite(c, item, f"{name}[{k}]")
+def _check_values(c: _Check, record: dict[str, Any]) -> None:
+    """Refuse nesting deeper than :data:`MAX_TRACE_DEPTH`, and NaN or infinities anywhere.
+
+    Python reads NaN, but JSON (and the page) cannot. Iterative, so a deep record costs
+    no Python stack.
+    """
+    stack: list[tuple[Any, str, int]] = [(record, "", 1)]
+    while stack:
+        value, name, depth = stack.pop()
+        if isinstance(value, float) and not math.isfinite(value):
+            c.fail(name or "(record)", f"must be a finite number, got {value}")
+        if isinstance(value, dict | list):
+            if depth > MAX_TRACE_DEPTH:
+                c.fail(name, f"nests lists and objects more than {MAX_TRACE_DEPTH} deep")
+            items = value.items() if isinstance(value, dict) else enumerate(value)
+            for key, item in items:
+                if isinstance(value, dict):
+                    sub = f"{name}.{key}" if name else str(key)
+                else:
+                    sub = f"{name}[{key}]"
+                stack.append((item, sub, depth + 1))
 
 
 def _is_int(value: Any) -> bool:

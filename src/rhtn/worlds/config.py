@@ -18,6 +18,7 @@ from types import MappingProxyType
 from typing import Any, ClassVar
 
 from rhtn.errors import ConfigError
+from rhtn.limits import MAX_GRID_SIDE
 from rhtn.worlds.grid import square_capacity
 
 
@@ -171,8 +172,8 @@ class OreschuConfig(_Config):
     energy_directive: bool = False
 
     _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]] = (
-        ("width", 1, None),
-        ("height", 1, None),
+        ("width", 1, MAX_GRID_SIDE),
+        ("height", 1, MAX_GRID_SIDE),
         ("agents", 1, None),
         ("destinations", 1, None),
         ("zones", 0, None),
@@ -240,8 +241,8 @@ class MonsterConfig(_Config):
     wind: float = 0.0
 
     _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]] = (
-        ("width", 1, None),
-        ("height", 1, None),
+        ("width", 1, MAX_GRID_SIDE),
+        ("height", 1, MAX_GRID_SIDE),
         ("gold_cells", 1, None),
         ("coins", 0, None),
         ("monsters", 0, None),
