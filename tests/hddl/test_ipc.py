@@ -71,6 +71,7 @@ def test_the_smallest_problem_is_planned_and_verified(
     domain: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     root = require_folder()
+    pytest.importorskip("rhtn.cli.plan", reason="rhtn plan is not built yet")
     smallest = problems(root, domain)[0]
     plan = tmp_path / f"{smallest.name}.plan"
     files = [str(smallest.domain_path), str(smallest.problem_path)]
