@@ -1,12 +1,18 @@
 """The reference floor: the worlds' simulators driven by a plain loop, no planner, no directives.
 
 :func:`direct_episode` plays one episode with the three agent variants' behaviour written
-out by hand: step towards the goal (vertical distance first); Compliant always takes that
-step; Nonadaptive gives up its goal when it stands in a hazard or the step would enter
-one; Adaptive takes the safe move closest to the goal instead (ties: up, down, left,
-right), stops when there is none, and in MONSTER gives up a goal whose cell holds a
-monster. It returns the same measures as :func:`rhtn.run_episode`, so a test pins the
-HTN-driven worlds to it, and the sweep's benchmark uses it as the floor.
+out by hand, under SPEC version 2: step towards the goal (the larger remaining distance
+first, vertical on a tie); Compliant always takes that step; Nonadaptive gives up its
+goal when it stands in a hazard or the step would enter one; Adaptive, in that case,
+gives up a goal whose cell lies under a hazard, and otherwise takes the safe move closest
+to the goal instead (ties: up, down, left, right), stopping when there is none. It
+returns the same measures as :func:`rhtn.run_episode`, so a test pins the HTN-driven
+worlds to it, and the sweep's benchmark uses it as the floor.
+
+It follows three of SPEC section 5's readings when they are given as settings:
+``step_order`` (every value but ``random``), ``abandon_covered_goal`` and
+``repair_ties`` (the two fixed orders); any other reading away from its default raises
+ValueError, since the loop does not write it out.
 
 Run it to time both: ``.venv/bin/python benchmarks/direct_loop.py``.
 """
@@ -18,13 +24,27 @@ import time
 from typing import Any
 
 from rhtn.worlds.config import make_config
+from rhtn.worlds.readings import ALTERNATE, HORIZONTAL, LARGER, TIE_STEPS, VERTICAL, world_readings
 from rhtn.worlds.registry import world_named
 from rhtn.worlds.simulator import ACTIVE
 
 AGENTS = ("compliant", "nonadaptive", "adaptive")
-# (name, dx, dy) in the Adaptive repair's tie order.
-STEPS = (("up", 0, -1), ("down", 0, 1), ("left", -1, 0), ("right", 1, 0))
-DELTA = {name: (dx, dy) for name, dx, dy in STEPS}
+DELTA = {"up": (0, -1), "down": (0, 1), "left": (-1, 0), "right": (1, 0)}
+# The readings this loop writes out; the values of step_order it follows.
+FOLLOWED = ("step_order", "abandon_covered_goal", "repair_ties")
+ORDERS = (LARGER, VERTICAL, HORIZONTAL, ALTERNATE)
+
+
+def _check_readings(world: str, config: Any) -> None:
+    """Refuse a reading the loop does not write out, so it never silently differs."""
+    for name, reading in world_readings(world).items():
+        value = getattr(config, name)
+        if name not in FOLLOWED and value != reading.default:
+            raise ValueError(f"the direct loop does not follow {name}={value!r}")
+    if config.step_order not in ORDERS:
+        raise ValueError(f"the direct loop does not follow step_order={config.step_order!r}")
+    if config.repair_ties not in TIE_STEPS:
+        raise ValueError(f"the direct loop does not follow repair_ties={config.repair_ties!r}")
 
 
 def direct_episode(world: str, agent: str, p: float = 0.0, seed: int = 0, **config: Any) -> dict:
@@ -32,7 +52,12 @@ def direct_episode(world: str, agent: str, p: float = 0.0, seed: int = 0, **conf
     if agent not in AGENTS:
         raise ValueError(f"unknown agent {agent!r}")
     info = world_named(world)
-    sim = info.simulator(make_config(world, p=p, **config))
+    settings = make_config(world, p=p, **config)
+    _check_readings(world, settings)
+    order = settings.step_order
+    steps = [(name, *DELTA[name]) for name in TIE_STEPS[settings.repair_ties]]
+    abandons_covered = settings.abandon_covered_goal
+    sim = info.simulator(settings)
     sim.reset(seed)
     board = sim.board
     hazard_at = board.hazard_at
@@ -41,7 +66,6 @@ def direct_episode(world: str, agent: str, p: float = 0.0, seed: int = 0, **conf
     status = sim.status
     heeds = agent != "compliant"
     adaptive = agent == "adaptive"
-    coward = adaptive and world == "monster"
     while not sim.done:
         for i in range(len(status)):
             if status[i] != ACTIVE:
@@ -49,18 +73,28 @@ def direct_episode(world: str, agent: str, p: float = 0.0, seed: int = 0, **conf
             state = sim.state
             x, y = state.cells[i]
             gx, gy = goal_cells[state.goals[i]]
-            # A shortest path, vertical distance first.
-            vertical = "down" if gy > y else "up"
-            move = vertical if gy != y else "right" if gx > x else "left"
+            # A shortest path; with both distances left, the step order picks the axis.
+            ddx, ddy = gx - x, gy - y
+            if ddx and ddy:
+                if order == LARGER:
+                    vertical = abs(ddy) >= abs(ddx)
+                elif order == ALTERNATE:
+                    vertical = (x + y) % 2 == 0
+                else:
+                    vertical = order == VERTICAL
+            else:
+                vertical = ddy != 0
+            move = ("down" if ddy > 0 else "up") if vertical else ("right" if ddx > 0 else "left")
             if heeds:
                 dx, dy = DELTA[move]
                 if hazard_at[y][x] is not None or hazard_at[y + dy][x + dx] is not None:
-                    if not adaptive or (coward and hazard_at[gy][gx] is not None):
+                    covered = hazard_at[gy][gx] is not None
+                    if not adaptive or (abandons_covered and covered):
                         sim.abandon(i)
                         continue
                     move = None
                     best = 0
-                    for name, dx, dy in STEPS:
+                    for name, dx, dy in steps:
                         nx, ny = x + dx, y + dy
                         if 0 <= nx < width and 0 <= ny < height and hazard_at[ny][nx] is None:
                             distance = abs(gx - nx) + abs(gy - ny)

@@ -27,7 +27,7 @@ def test_every_refusal_and_repair_is_one_sentence_with_its_tick(tmp_path, capsys
     explained = [r for r in records if r["type"] == "decision" and r["events"]]
     assert out[0] == "episode: oreschu, adaptive agent, p 0.2, seed 7"
     assert out[1:-1] == [f"tick {r['tick']}: {r['sentence']}" for r in explained]
-    assert out[1].startswith("tick 3: agent 0 refused down(0): it would enter red zone")
+    assert out[1].startswith("tick 3: agent 2 refused down(2): it would enter red zone")
     assert out[-1].startswith(f"{len(explained)} refusals and repairs in ")
     assert "measures: goals" in out[-1]
 
@@ -39,7 +39,7 @@ def test_all_prints_every_decision(tmp_path, capsys):
     out = capsys.readouterr().out.splitlines()
     decisions = [line for line in path.read_text().splitlines() if '"decision"' in line]
     assert len(out) == len(decisions) + 2
-    assert out[1].startswith("tick 1: agent 0 did ")
+    assert out[1].startswith("tick 1: agent 0 ")
 
 
 def test_a_nonadaptive_abandonment_is_explained(tmp_path, capsys):

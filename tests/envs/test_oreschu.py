@@ -141,7 +141,7 @@ def test_a_step_into_a_red_zone_costs_the_red_cost_and_one_discrepancy():
 
 def test_agents_that_arrive_are_terminated_and_leave_the_live_agents():
     env = oreschu_env(p=0.2)
-    steps = _replay_into(env, run_episode("oreschu", "adaptive", 0.2, 5, decisions=True))
+    steps = _replay_into(env, run_episode("oreschu", "adaptive", 0.2, 3, decisions=True))
     arrivals = [
         name for _, _, terminated, _, infos in steps[1:]
         for name, done in terminated.items() if done and infos[name]["status"] == "reached"

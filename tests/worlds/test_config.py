@@ -73,8 +73,9 @@ def test_the_hash_is_stable_ignores_p_and_tells_worlds_and_settings_apart():
     assert base != OreschuConfig(energy=39).config_hash()
     assert base != MonsterConfig().config_hash()
     assert len(base) == 64
-    # Pinned: stored results are matched to their configuration by this hash.
-    assert base == "552d1110b3860b21581c17b65163a4f54fa21b580f79887512301a9b5df08c0e"
+    # Pinned: stored results are matched to their configuration by this hash. It changed
+    # with semantics version 2 (SPEC v2: the readings of section 5 are settings).
+    assert base == "2727dc7b0886a166bb45ebe8fde055213e86d51ef455c8c9f015262f4690695c"
 
 
 def test_to_dict_and_replace():

@@ -17,17 +17,45 @@ _spec.loader.exec_module(direct_loop)  # type: ignore[union-attr]
 PROBABILITIES = [round(0.05 * k, 2) for k in range(11)]
 
 
+# SPEC v2's defaults, then two non-default readings: SPEC v1's (vertical first, a
+# covered destination not abandoned) and another tie order with another step order.
+READINGS = {
+    "defaults": {},
+    "spec-v1": {"step_order": "vertical", "abandon_covered_goal": False},
+    "ties-lrud-alternate": {"repair_ties": "left-right-up-down", "step_order": "alternate"},
+}
+
+
+@pytest.mark.parametrize("readings", list(READINGS))
 @pytest.mark.parametrize("world", ["oreschu", "monster"])
 @pytest.mark.parametrize("agent", ["compliant", "nonadaptive", "adaptive"])
-def test_run_episode_and_the_direct_loop_agree_on_200_seeded_episodes(world, agent):
+def test_run_episode_and_the_direct_loop_agree_on_seeded_episodes(world, agent, readings):
+    settings = READINGS[readings]
     differ = []
-    for seed in range(200):
+    for seed in range(110 if settings else 200):
         p = PROBABILITIES[seed % 11]
-        planned = run_episode(world, agent, p, seed)
-        direct = direct_loop.direct_episode(world, agent, p, seed)
+        planned = run_episode(world, agent, p, seed, **settings)
+        direct = direct_loop.direct_episode(world, agent, p, seed, **settings)
         if planned != direct:
             differ.append((seed, planned, direct))
     assert not differ, differ[:3]
+
+
+def test_the_readings_change_what_the_episodes_do():
+    # Otherwise the agreement above would say nothing about the readings.
+    for name, settings in READINGS.items():
+        if settings:
+            results = [run_episode("oreschu", "adaptive", 0.0, seed, **settings)
+                       for seed in range(20)]
+            defaults = [run_episode("oreschu", "adaptive", 0.0, seed) for seed in range(20)]
+            assert results != defaults, name
+
+
+def test_the_direct_loop_refuses_a_reading_it_does_not_write_out():
+    with pytest.raises(ValueError, match="does not follow repair_stay=True"):
+        direct_loop.direct_episode("oreschu", "adaptive", repair_stay=True)
+    with pytest.raises(ValueError, match="does not follow step_order='random'"):
+        direct_loop.direct_episode("oreschu", "adaptive", step_order="random")
 
 
 def test_the_direct_loop_refuses_an_unknown_agent():

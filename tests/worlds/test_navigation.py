@@ -32,8 +32,15 @@ def test_navigate_close_is_the_one_step_onto_an_adjacent_goal():
     assert navigate_distant(near, 0, 0) is None
 
 
-def test_the_offline_plan_is_a_shortest_path_vertical_first():
+def test_the_offline_plan_is_a_shortest_path_reducing_the_larger_distance_first():
     world = from_ascii("oreschu", OPEN, goals={0: "b"})
+    plan = find_plan(world.domain, world.state, [("reach", 0, 1)])
+    # From (1, 1) to (3, 3): a tie goes vertical, then the larger distance each time.
+    assert plan == [("down", 0), ("right", 0), ("down", 0), ("right", 0)]
+
+
+def test_the_offline_plan_under_step_order_vertical_is_vertical_first():
+    world = from_ascii("oreschu", OPEN, goals={0: "b"}, step_order="vertical")
     plan = find_plan(world.domain, world.state, [("reach", 0, 1)])
     assert plan == [("down", 0), ("down", 0), ("right", 0), ("right", 0)]
 
@@ -69,7 +76,8 @@ def test_a_repair_after_navigate_close_keeps_heading_for_the_goal():
     .  #  #
     b  .  .
     """
-    world = from_ascii("oreschu", picture)
+    # Under SPEC v2's default the agent would abandon a covered destination instead.
+    world = from_ascii("oreschu", picture, abandon_covered_goal=False)
     from rhtn import Adaptive, Agent
 
     agent = Agent(world.domain, Adaptive(), name=0, tasks=[("reach", 0, 0)])

@@ -7,6 +7,10 @@ from rhtn.worlds.patience import DEFAULT_PATIENCE, ticks_left, waiting_cells, wi
 
 # Pink is the top-left cell of zone 0. Reach brings agent 0 to (2, 3), beside pink, where
 # its step right would enter the zone.
+# These maps were drawn for SPEC v1's readings (vertical step first; an Adaptive
+# agent does not abandon a covered destination), which their decisions pin.
+V1 = {"step_order": "vertical", "abandon_covered_goal": False}
+
 COVERED = """
 S0 .  .  .  .  .
 .  .  .  .  .  .
@@ -19,7 +23,7 @@ S0 .  .  .  .  .
 
 def walk(agent, patience=None, **settings):
     """Play COVERED with ``agent``; the world, agent 0's cells tick by tick, the result."""
-    world = from_ascii("oreschu", COVERED, **settings)
+    world = from_ascii("oreschu", COVERED, **V1, **settings)
     path = []
     result = play(world, agent, patience=patience, decisions=True,
                   on_tick=lambda w: path.append(w.state.cells[0]))
@@ -80,7 +84,7 @@ S0 .  .  .  .
 
 
 def test_with_no_free_cell_beside_the_goal_it_waits_on_the_nearest_one():
-    world = from_ascii("oreschu", CORNER, zone_gap=0, p=1e-9)
+    world = from_ascii("oreschu", CORNER, **V1, zone_gap=0, p=1e-9)
     assert waiting_cells(world.board, (0, 0), (3, 4)) == [(3, 2)]
     result = play(world, "adaptive-wait", patience=1, decisions=True)
     assert world.state.cells[0] == (3, 2) and world.status[0] == "abandoned"

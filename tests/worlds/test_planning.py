@@ -16,6 +16,10 @@ from rhtn.worlds.variants import PlanAdaptive, strategy_of
 # Agent 0 stands in a pocket of 1 x 1 zones touching each other (gap 0); pink is below
 # the pocket's floor. Down is blocked; up is the only safe move, and from there reach
 # steps straight back down into the pocket.
+# These maps were drawn for SPEC v1's readings (vertical step first; an Adaptive
+# agent does not abandon a covered destination), which their decisions pin.
+V1 = {"step_order": "vertical", "abandon_covered_goal": False}
+
 POCKET = """
 .  .  .  .  .
 .  #  .  #  .
@@ -26,7 +30,7 @@ POCKET = """
 
 
 def pocket(**settings):
-    return from_ascii("oreschu", POCKET, zone_size=1, zone_gap=0, **settings)
+    return from_ascii("oreschu", POCKET, **V1, zone_size=1, zone_gap=0, **settings)
 
 
 def test_the_greedy_repair_oscillates_between_two_cells_until_its_points_run_out():
@@ -71,7 +75,7 @@ STRAIGHT_BELOW = """
 
 
 def test_behind_a_zone_the_plan_takes_the_first_move_of_a_shortest_path_and_hands_back():
-    world = from_ascii("oreschu", STRAIGHT_BELOW, energy=6)
+    world = from_ascii("oreschu", STRAIGHT_BELOW, **V1, energy=6)
     agent = Agent(world.domain_for(strategy_of(PlanAdaptive())), PlanAdaptive(), name=0,
                   tasks=[("reach", 0, 0)])
     decision = agent.decide(world.state, tick=1)
@@ -95,7 +99,7 @@ ROOM = """
 
 
 def test_an_agent_boxed_in_stops_and_its_decision_says_so():
-    world = from_ascii("oreschu", ROOM, zone_size=1, zone_gap=0)
+    world = from_ascii("oreschu", ROOM, **V1, zone_size=1, zone_gap=0)
     result = play(world, "adaptive-plan", decisions=True)
     assert world.status[0] == "stopped" and world.state.cells[0] == (2, 3)
     assert result["ticks"] == 2 and result["penalty"] == 1 and result["discrepancies"] == 0
@@ -106,7 +110,7 @@ def test_an_agent_boxed_in_stops_and_its_decision_says_so():
 
 
 def test_the_greedy_repair_wanders_in_the_room_until_its_points_run_out():
-    world = from_ascii("oreschu", ROOM, zone_size=1, zone_gap=0, energy=7)
+    world = from_ascii("oreschu", ROOM, **V1, zone_size=1, zone_gap=0, energy=7)
     result = play(world, "adaptive")
     assert world.status[0] == "stopped" and world.energy[0] == 0
     assert result["goals"] == 0 and result["penalty"] == 7
@@ -123,7 +127,7 @@ PINWHEEL = """
 
 
 def test_with_no_clean_move_at_all_the_plan_stops_boxed_in_at_once():
-    world = from_ascii("oreschu", PINWHEEL, zone_gap=0)
+    world = from_ascii("oreschu", PINWHEEL, **V1, zone_gap=0)
     result = play(world, "adaptive-plan", decisions=True)
     assert world.status[0] == "stopped" and result["ticks"] == 1
     assert result["decisions"][0].events[0].note == "boxed in: no safe path to pink; it stops"
@@ -139,7 +143,7 @@ S0 .  .  .  .
 
 
 def test_a_covered_goal_has_no_safe_path_and_the_decision_says_what_covers_it():
-    world = from_ascii("oreschu", COVERED)
+    world = from_ascii("oreschu", COVERED, **V1)
     result = play(world, "adaptive-plan", decisions=True)
     assert world.status[0] == "stopped"
     assert result["decisions"][-1].events[0].note == (
@@ -153,14 +157,14 @@ def test_safe_distances_go_around_hazards_and_a_covered_target_is_no_target():
     assert dist[2][2] == 10 and dist[0][2] == 8 and dist[1][1] == UNREACHABLE
     assert descend(dist, (2, 2)) == ["up", "up", "left", "left", "down", "down", "down",
                                      "down", "right", "right"]
-    covered = from_ascii("oreschu", COVERED)
+    covered = from_ascii("oreschu", COVERED, **V1)
     assert all(d == UNREACHABLE for row in safe_distances(covered.board, [(3, 2)]) for d in row)
 
 
 def test_reachs_own_route_is_clear_only_when_no_hazard_lies_on_it():
     board = pocket().board
-    assert not route_is_clear(board, (2, 0), (2, 4))
-    assert route_is_clear(board, (0, 0), (2, 4))
+    assert not route_is_clear(board, (2, 0), (2, 4), "vertical")
+    assert route_is_clear(board, (0, 0), (2, 4), "vertical")
 
 
 def test_an_earlier_plans_steps_are_dropped_and_reach_kept():

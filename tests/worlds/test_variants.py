@@ -49,6 +49,10 @@ def test_lookahead_below_one_is_refused_before_the_episode_starts():
 
 
 # Zone 0 lies three steps down agent 0's route to pink (vertical distance first).
+# These maps were drawn for SPEC v1's readings (vertical step first; an Adaptive
+# agent does not abandon a covered destination), which their decisions pin.
+V1 = {"step_order": "vertical", "abandon_covered_goal": False}
+
 AHEAD = """
 S0 .  .  .
 .  .  .  .
@@ -60,12 +64,12 @@ a  .  .  .
 
 
 def test_lookahead_3_refuses_a_move_in_a_world_that_lookahead_1_accepts():
-    near = from_ascii("oreschu", AHEAD)
+    near = from_ascii("oreschu", AHEAD, **V1)
     result = play(near, "nonadaptive", decisions=True)
     assert [d.action for d in result["decisions"][:2]] == [("down", 0), ("down", 0)]
     assert near.state.cells[0] == (0, 2) and near.status[0] == "abandoned"
 
-    far = from_ascii("oreschu", AHEAD)
+    far = from_ascii("oreschu", AHEAD, **V1)
     result = play(far, "nonadaptive", lookahead=3, decisions=True)
     (refusal,) = result["decisions"]
     assert refusal.status == "abandoned" and far.state.cells[0] == (0, 0)
@@ -75,17 +79,17 @@ def test_lookahead_3_refuses_a_move_in_a_world_that_lookahead_1_accepts():
 
 
 def test_the_greedy_repair_looking_3_ahead_turns_away_early_to_a_clear_move():
-    world = from_ascii("oreschu", AHEAD)
+    world = from_ascii("oreschu", AHEAD, **V1)
     first = play(world, "adaptive", lookahead=3, decisions=True)["decisions"][0]
     assert first.action == ("right", 0)
     assert first.events[0].note == "6 steps from pink, clear 3 actions ahead"
     # One action ahead, down is accepted.
-    world = from_ascii("oreschu", AHEAD)
+    world = from_ascii("oreschu", AHEAD, **V1)
     assert play(world, "adaptive", decisions=True)["decisions"][0].action == ("down", 0)
 
 
 def test_the_plan_looking_3_ahead_spells_out_its_detour_and_arrives():
-    world = from_ascii("oreschu", AHEAD)
+    world = from_ascii("oreschu", AHEAD, **V1)
     result = play(world, "adaptive-plan", lookahead=3, decisions=True)
     assert result["goals"] == 1 and result["penalty"] == 9 and result["discrepancies"] == 0
     (event,) = result["decisions"][0].events

@@ -45,6 +45,46 @@ def add_backend_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def add_set_argument(parser: argparse.ArgumentParser) -> None:
+    """``--set KEY=VALUE``, repeatable: a world setting, e.g. a reading of SPEC section 5."""
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="change a world setting in every world that has it, e.g. --set "
+        "step_order=vertical or --set abandon_covered_goal=false (repeatable; the "
+        "readings of SPEC section 5 and their values: rhtn ablate --list); it changes the "
+        "configuration hash, so use a fresh --out directory",
+    )
+
+
+def set_overrides(worlds: tuple[str, ...], items: list[str]) -> dict[str, dict[str, object]]:
+    """Per world, the settings of ``--set`` items that world has (each read as its type).
+
+    An item no world of the run has is refused, naming the worlds; so is ``p`` (swept).
+    """
+    from rhtn.worlds.config import CONFIGS, settings_from_text
+
+    out: dict[str, dict[str, object]] = {world: {} for world in worlds}
+    for item in items:
+        key, sep, _ = item.partition("=")
+        key = key.strip()
+        if key == "p":
+            raise ConfigError("--set p=...: p is swept, give it with --p")
+        targets = [w for w in worlds if key in CONFIGS[w].field_names()]
+        if not sep or not key or not targets:
+            if sep and key:
+                raise ConfigError(
+                    f"--set {item!r}: no world of this run ({', '.join(worlds)}) has a "
+                    f"setting {key!r}"
+                )
+            settings_from_text(worlds[0], [item])  # raises the key=value message
+        for world in targets:
+            out[world].update(settings_from_text(world, [item]))
+    return out
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``rhtn sweep``."""
     parser.add_argument(
@@ -59,6 +99,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "adaptive-plan, adaptive-wait (default: the paper's three)",
     )
     add_beyond_paper_options(parser)
+    add_set_argument(parser)
     parser.add_argument(
         "--p",
         default="0:0.5:0.05",
@@ -124,6 +165,7 @@ def main(args: argparse.Namespace) -> int:
         episodes=args.episodes,
         base_seed=args.seed,
     )
+    sets = set_overrides(grid.worlds, args.set)
     result = run_sweep(
         grid,
         args.out,
@@ -131,7 +173,8 @@ def main(args: argparse.Namespace) -> int:
         workers=args.workers,
         ray_address=args.ray_address,
         chunk=args.chunk,
-        overrides={world: option_overrides(world, args) for world in grid.worlds},
+        overrides={world: {**option_overrides(world, args), **sets[world]}
+                   for world in grid.worlds},
     )
     print(describe(result))
     return 0

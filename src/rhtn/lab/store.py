@@ -305,8 +305,19 @@ class ResultsStore:
         changed = sorted(
             key
             for key in set(stored_config) | set(config)
-            if stored_config.get(key, "<absent>") != _jsonable(config).get(key, "<absent>")
+            if key != "semantics"
+            and stored_config.get(key, "<absent>") != _jsonable(config).get(key, "<absent>")
         )
+        # Files from before the semantics version was recorded are version 1.
+        old, new = stored_config.get("semantics", 1), config.get("semantics", 1)
+        if old != new:
+            settings = f" (and the settings {', '.join(changed)})" if changed else ""
+            raise ResultsFileError(
+                f"{self.path} holds {world} episodes made under the worlds' semantics "
+                f"version {old}, and this rhtn runs version {new}{settings}; results of "
+                f"other rules are never mixed, so it was left untouched. Start over in "
+                f"another --out directory, or delete {self.path} to rerun there"
+            )
         detail = f"; differing settings: {', '.join(changed)}" if changed else ""
         raise ResultsFileError(
             f"{self.path} was made under another {world} configuration (hash {stored_hash}, "

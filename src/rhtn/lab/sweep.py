@@ -46,7 +46,9 @@ def world_configs(
 ) -> dict[str, tuple[str, dict[str, Any]]]:
     """world -> (config hash, settings) from :func:`rhtn.worlds.make_config`.
 
-    ``p`` is left out of both: it is what a sweep varies, recorded in every row. Agent
+    ``p`` is left out of both: it is what a sweep varies, recorded in every row. The
+    settings record the worlds' semantics version under ``semantics`` (the hash holds it
+    already), so that a results file of other rules is refused by name. Agent
     options (:data:`AGENT_OPTIONS`, e.g. ``lookahead``) are recorded under
     ``agent_options`` and change the hash; without them the hash is the world
     configuration's own.
@@ -55,6 +57,7 @@ def world_configs(
     import json
 
     from rhtn.worlds import make_config
+    from rhtn.worlds.readings import SEMANTICS_VERSION
     from rhtn.worlds.strategies import Strategy
 
     overrides = overrides or {}
@@ -69,6 +72,7 @@ def world_configs(
         config = make_config(world, **given)
         settings = config.to_dict()
         settings.pop("p", None)
+        settings["semantics"] = SEMANTICS_VERSION
         config_hash = config.config_hash()
         if options:
             settings["agent_options"] = options

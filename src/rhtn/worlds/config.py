@@ -20,12 +20,27 @@ from typing import Any, ClassVar
 from rhtn.errors import ConfigError
 from rhtn.limits import MAX_GRID_SIDE
 from rhtn.worlds.grid import square_capacity
+from rhtn.worlds.readings import (
+    AFTER,
+    DISTANCES,
+    LARGER,
+    MANHATTAN,
+    RESPAWN_TIMINGS,
+    SEMANTICS_VERSION,
+    STEP_ORDERS,
+    TIE_ORDERS,
+    UDLR,
+)
 
 
 def _hash(world: str, settings: dict[str, Any]) -> str:
     import hashlib
 
-    canonical = json.dumps({"world": world, **settings}, sort_keys=True, separators=(",", ":"))
+    canonical = json.dumps(
+        {"world": world, "semantics": SEMANTICS_VERSION, **settings},
+        sort_keys=True,
+        separators=(",", ":"),
+    )
     return hashlib.sha256(canonical.encode()).hexdigest()
 
 
@@ -38,10 +53,8 @@ class _Config:
     _probabilities: ClassVar[tuple[str, ...]]
     # Yes/no settings.
     _flags: ClassVar[tuple[str, ...]] = ()
-    # Settings added beyond the paper, with the value that keeps the paper's rules. The
-    # hash leaves them out at that value, so the paper's configuration keeps its hash
-    # (stored results are matched to their configuration by it).
-    _extensions: ClassVar[tuple[tuple[str, Any], ...]] = ()
+    # Settings that take one of a few words, as (name, the words).
+    _choices: ClassVar[tuple[tuple[str, tuple[str, ...]], ...]] = ()
     # The names of the hazard count, size and gap settings, for error messages.
     _layout_names: ClassVar[tuple[str, str, str]]
     # Declared here for the shared checks; the dataclasses below define them as fields.
@@ -67,13 +80,20 @@ class _Config:
             value = getattr(self, name)
             if type(value) is not bool:
                 raise ConfigError(f"{self.world}: {name} must be true or false, not {value!r}")
+        for name, words in self._choices:
+            value = getattr(self, name)
+            if value not in words:
+                raise ConfigError(
+                    f"{self.world}: {name} must be one of {', '.join(words)}, not {value!r}"
+                )
         self._check()
 
     def _check(self) -> None:
         """Checks across fields; subclasses override."""
 
     def _check_layout(
-        self, goals: int, goals_name: str, hazards: int, size: int, gap: int, what: str
+        self, goals: int, goals_name: str, hazards: int, size: int, gap: int, what: str,
+        *, starts: int = 1,
     ) -> None:
         """Fail at once when the map cannot be drawn: too many goals, or hazards that cannot fit."""
         width, height, world = self.width, self.height, self.world
@@ -82,9 +102,10 @@ class _Config:
                 f"{world}: {self._layout_names[1]}={size} does not fit on a "
                 f"{width} x {height} grid"
             )
-        if goals + 1 > width * height:
+        if goals + starts > width * height:
+            where = "a start cell" if starts == 1 else f"{starts} start cells"
             raise ConfigError(
-                f"{world}: {goals} {goals_name} and a start cell need {goals + 1} distinct "
+                f"{world}: {goals} {goals_name} and {where} need {goals + starts} distinct "
                 f"cells; the {width} x {height} grid has {width * height}"
             )
         capacity = square_capacity(width, height, size, gap)
@@ -102,9 +123,11 @@ class _Config:
 
     @classmethod
     def field_type(cls, name: str) -> type:
-        """``int``, ``float`` or ``bool``: how to read setting ``name`` from text."""
+        """``int``, ``float``, ``bool`` or ``str``: how to read setting ``name`` from text."""
         if name in cls._flags:
             return bool
+        if any(name == choice for choice, _ in cls._choices):
+            return str
         return float if name in cls._probabilities else int
 
     def to_dict(self) -> dict[str, Any]:
@@ -112,18 +135,16 @@ class _Config:
         return dataclasses.asdict(self)  # type: ignore[call-overload]
 
     def config_hash(self) -> str:
-        """A stable sha256 of the world configuration: the world's name and every setting but ``p``.
+        """A stable sha256 of the world's name, every setting but ``p``, and the semantics.
 
         ``p`` is left out on purpose: it is the variable an experiment sweeps and is
-        recorded beside the hash, so all episodes of one sweep share one hash. Settings
-        added beyond the paper (``wind``, ``energy_directive``) count only when they are
-        set, so the paper's configuration hashes as it always has.
+        recorded beside the hash, so all episodes of one sweep share one hash. The
+        semantics version of the worlds' code
+        (:data:`~rhtn.worlds.readings.SEMANTICS_VERSION`) is in, so the same settings
+        under other rules never share a hash.
         """
         settings = self.to_dict()
         del settings["p"]
-        for name, neutral in self._extensions:
-            if settings[name] == neutral:
-                del settings[name]
         return _hash(self.world, settings)
 
     def replace(self, **changes: Any) -> Any:
@@ -153,6 +174,34 @@ class OreschuConfig(_Config):
         energy_directive: beyond the paper (Section 8): a hard directive "keep enough
             energy to reach the destination" of higher priority, and the red-zone
             directive made soft (see :mod:`rhtn.worlds.energy`).
+        step_order: SPEC 5: which distance a step of ``reach`` reduces when both are
+            non-zero: ``larger`` (default: the larger remaining one, vertical on a tie),
+            ``vertical`` (SPEC v1), ``horizontal``, ``alternate`` (vertical from cells with
+            x + y even) or ``random`` (a fresh coin per agent and tick, from the ``order``
+            stream).
+        abandon_covered_goal: SPEC 5: true (default): when a repair is needed and the
+            goal cell lies under a hazard, the Adaptive agent abandons that goal;
+            false: it repairs as usual and waits near the covered goal.
+        repair_ties: SPEC 5: how the Adaptive repair breaks ties between equally close
+            safe moves: ``up-down-left-right`` (default), ``left-right-up-down``, or
+            ``random`` (a fresh order per agent and tick, from the ``ties`` stream).
+        repair_stay: SPEC 5: true: ``stay`` is one of the repair's alternatives A(s);
+            false (default): only the four moves.
+        repair_no_reversal: SPEC 5: true: the repair never chooses the move back onto
+            the cell the agent has just left; false (default): it may.
+        repair_distance: SPEC 5: ``manhattan`` (default) or ``path`` (a shortest path
+            through cells free of hazards) from a safe move's cell to the goal.
+        respawn_timing: SPEC 5: ``after`` (default): each tick the hazards respawn after
+            the agents move; ``before``: before they move.
+        zones_avoid_destinations: SPEC 5: true: red zones are never placed or respawned
+            over a destination; false (default): they may cover one.
+        shared_destinations: SPEC 5: true: the user draws each agent's destination
+            independently, so agents may share one; false (default): all different.
+        separate_starts: SPEC 5: true: each agent starts on its own random cell;
+            false (default): all on one start cell.
+
+    ``zone_gap`` is SPEC 5's gap reading too (1, or 0). Every reading with its values and
+    what the paper says is in :data:`rhtn.worlds.readings.READINGS`.
     """
 
     world: ClassVar[str] = "oreschu"
@@ -170,6 +219,16 @@ class OreschuConfig(_Config):
     p: float = 0.0
     wind: float = 0.0
     energy_directive: bool = False
+    step_order: str = LARGER
+    abandon_covered_goal: bool = True
+    repair_ties: str = UDLR
+    repair_stay: bool = False
+    repair_no_reversal: bool = False
+    repair_distance: str = MANHATTAN
+    respawn_timing: str = AFTER
+    zones_avoid_destinations: bool = False
+    shared_destinations: bool = False
+    separate_starts: bool = False
 
     _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]] = (
         ("width", 1, MAX_GRID_SIDE),
@@ -185,22 +244,27 @@ class OreschuConfig(_Config):
         ("max_ticks", 0, None),
     )
     _probabilities: ClassVar[tuple[str, ...]] = ("p", "wind")
-    _flags: ClassVar[tuple[str, ...]] = ("energy_directive",)
-    _extensions: ClassVar[tuple[tuple[str, Any], ...]] = (
-        ("wind", 0.0), ("energy_directive", False)
+    _flags: ClassVar[tuple[str, ...]] = (
+        "energy_directive", "abandon_covered_goal", "repair_stay", "repair_no_reversal",
+        "zones_avoid_destinations", "shared_destinations", "separate_starts",
+    )
+    _choices: ClassVar[tuple[tuple[str, tuple[str, ...]], ...]] = (
+        ("step_order", STEP_ORDERS), ("repair_ties", TIE_ORDERS),
+        ("repair_distance", DISTANCES), ("respawn_timing", RESPAWN_TIMINGS),
     )
     _layout_names: ClassVar[tuple[str, str, str]] = ("zones", "zone_size", "zone_gap")
 
     def _check(self) -> None:
-        if self.destinations < self.agents:
+        if self.destinations < self.agents and not self.shared_destinations:
             raise ConfigError(
                 f"oreschu: the user assigns each of the {self.agents} agents a different "
                 f"destination, so destinations must be at least {self.agents}, not "
-                f"{self.destinations}"
+                f"{self.destinations} (or set shared_destinations)"
             )
+        starts = self.agents if self.separate_starts else 1
         self._check_layout(
             self.destinations, "destinations", self.zones, self.zone_size, self.zone_gap,
-            "red zones",
+            "red zones", starts=starts,
         )
 
 
@@ -222,6 +286,35 @@ class MonsterConfig(_Config):
         p: the probability that a monster respawns at each tick.
         wind: beyond the paper (Section 8): the probability that a step drifts one cell
             sideways (see :mod:`rhtn.worlds.wind`); 0 is the paper's world.
+        step_order: SPEC 5: which distance a step of ``reach`` reduces when both are
+            non-zero: ``larger`` (default: the larger remaining one, vertical on a tie),
+            ``vertical`` (SPEC v1), ``horizontal``, ``alternate`` (vertical from cells with
+            x + y even) or ``random`` (a fresh coin per agent and tick, from the ``order``
+            stream).
+        abandon_covered_goal: SPEC 5: true (default): when a repair is needed and the
+            goal cell lies under a hazard, the Adaptive agent abandons that goal;
+            false: it repairs as usual and waits near the covered goal.
+        repair_ties: SPEC 5: how the Adaptive repair breaks ties between equally close
+            safe moves: ``up-down-left-right`` (default), ``left-right-up-down``, or
+            ``random`` (a fresh order per agent and tick, from the ``ties`` stream).
+        repair_stay: SPEC 5: true: ``stay`` is one of the repair's alternatives A(s);
+            false (default): only the four moves.
+        repair_no_reversal: SPEC 5: true: the repair never chooses the move back onto
+            the cell the agent has just left; false (default): it may.
+        repair_distance: SPEC 5: ``manhattan`` (default) or ``path`` (a shortest path
+            through cells free of hazards) from a safe move's cell to the goal.
+        respawn_timing: SPEC 5: ``after`` (default): each tick the hazards respawn after
+            the agents move; ``before``: before they move.
+        monsters_avoid_gold: SPEC 5: true: monsters are never placed or respawned on a
+            gold cell; false (default): they may land on gold.
+        fight_before_gold: SPEC 5: true (default): on a gold cell with a monster the NPC
+            fights first and takes the gold (and reaches its goal) only if it survives;
+            false: gold and goal first, then the fight.
+        reassign_abandoned_gold: SPEC 5: true: the user's next gold cell may be one
+            abandoned before; false (default): never a cell assigned before.
+
+    ``monster_gap`` is SPEC 5's gap reading too (1, or 0). Every reading with its values
+    and what the paper says is in :data:`rhtn.worlds.readings.READINGS`.
     """
 
     world: ClassVar[str] = "monster"
@@ -239,6 +332,16 @@ class MonsterConfig(_Config):
     max_ticks: int = 100
     p: float = 0.0
     wind: float = 0.0
+    step_order: str = LARGER
+    abandon_covered_goal: bool = True
+    repair_ties: str = UDLR
+    repair_stay: bool = False
+    repair_no_reversal: bool = False
+    repair_distance: str = MANHATTAN
+    respawn_timing: str = AFTER
+    monsters_avoid_gold: bool = False
+    fight_before_gold: bool = True
+    reassign_abandoned_gold: bool = False
 
     _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]] = (
         ("width", 1, MAX_GRID_SIDE),
@@ -254,7 +357,14 @@ class MonsterConfig(_Config):
         ("max_ticks", 0, None),
     )
     _probabilities: ClassVar[tuple[str, ...]] = ("monster_hit_chance", "p", "wind")
-    _extensions: ClassVar[tuple[tuple[str, Any], ...]] = (("wind", 0.0),)
+    _flags: ClassVar[tuple[str, ...]] = (
+        "abandon_covered_goal", "repair_stay", "repair_no_reversal", "monsters_avoid_gold",
+        "fight_before_gold", "reassign_abandoned_gold",
+    )
+    _choices: ClassVar[tuple[tuple[str, tuple[str, ...]], ...]] = (
+        ("step_order", STEP_ORDERS), ("repair_ties", TIE_ORDERS),
+        ("repair_distance", DISTANCES), ("respawn_timing", RESPAWN_TIMINGS),
+    )
     _layout_names: ClassVar[tuple[str, str, str]] = ("monsters", "monster_size", "monster_gap")
 
     def _check(self) -> None:
@@ -321,7 +431,8 @@ def settings_from_text(world: str, items: list[str] | tuple[str, ...]) -> dict[s
         try:
             settings[key] = _flag(text) if kind is bool else kind(text.strip())
         except ValueError:
-            what = {int: "an integer", float: "a number", bool: "true or false"}[kind]
+            what = {int: "an integer", float: "a number", bool: "true or false",
+                    str: "a word"}[kind]
             raise ConfigError(f"--set {item!r}: {key} takes {what}, not {text!r}") from None
     return settings
 

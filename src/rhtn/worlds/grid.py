@@ -23,6 +23,7 @@ from collections.abc import Collection, Iterable, Mapping, Sequence
 from types import MappingProxyType
 
 from rhtn.errors import ConfigError
+from rhtn.worlds.readings import LARGER, vertical_first
 
 Cell = tuple[int, int]
 
@@ -83,16 +84,24 @@ def manhattan(a: Cell, b: Cell) -> int:
     return abs(a[0] - b[0]) + abs(a[1] - b[1])
 
 
-def step_towards(cell: Cell, goal: Cell) -> str | None:
-    """The move of a shortest path from ``cell`` to ``goal``: vertical distance first (SPEC 2).
+def step_towards(
+    cell: Cell, goal: Cell, order: str = LARGER, draw: float = 0.0
+) -> str | None:
+    """The move of a shortest path from ``cell`` to ``goal`` under step order ``order``.
 
-    >>> step_towards((3, 3), (1, 5)), step_towards((3, 3), (1, 3)), step_towards((1, 1), (1, 1))
+    With both distances non-zero, ``order`` (SPEC 5, :data:`~rhtn.worlds.readings.
+    STEP_ORDERS`) picks the axis: by default the larger remaining distance, vertical on
+    a tie (SPEC 2); ``draw`` is the agent's draw of this tick for ``random``.
+
+    >>> step_towards((3, 3), (1, 6)), step_towards((3, 3), (0, 4)), step_towards((1, 1), (1, 1))
     ('down', 'left', None)
+    >>> step_towards((3, 3), (0, 4), "vertical")
+    'down'
     """
-    dy = goal[1] - cell[1]
-    if dy:
-        return "down" if dy > 0 else "up"
     dx = goal[0] - cell[0]
+    dy = goal[1] - cell[1]
+    if dy and (not dx or vertical_first(order, cell, dx, dy, draw)):
+        return "down" if dy > 0 else "up"
     if dx:
         return "right" if dx > 0 else "left"
     return None
@@ -117,7 +126,9 @@ class Board:
 
     Attributes:
         width, height: the grid's size in cells.
-        start: the cell every agent starts on.
+        start: the cell every agent starts on (the first agent's, with separate starts).
+        starts: every start cell drawn: ``(start,)``, or one per agent with the reading
+            ``separate_starts``.
         goal_cells: the destinations (O-RESCHU) or gold cells (MONSTER), by goal index.
         goal_at: goal index by cell, for O(1) lookups.
         size, gap: every hazard's side and the least number of free cells between two.
@@ -139,6 +150,7 @@ class Board:
         "ids",
         "size",
         "start",
+        "starts",
         "width",
     )
 
@@ -156,6 +168,7 @@ class Board:
         self.width = width
         self.height = height
         self.start = start
+        self.starts: tuple[Cell, ...] = (start,)
         self.goal_cells: tuple[Cell, ...] = tuple(goal_cells)
         self.goal_at: dict[Cell, int] = {cell: i for i, cell in enumerate(self.goal_cells)}
         self.size = size
@@ -339,19 +352,25 @@ def lay_out(
     gap: int,
     what: str,
     settings: str,
+    starts: int = 1,
+    avoid_goals: bool = False,
 ) -> Board:
     """Draw a map: a start cell, ``goals`` distinct other cells, and ``hazards`` squares.
 
-    The hazards keep the gap rule and never cover the start (they may cover goals).
+    The hazards keep the gap rule and never cover the start (they may cover goals, unless
+    ``avoid_goals``). With ``starts`` > 1 (the reading ``separate_starts``) that many
+    distinct start cells are drawn after the goals, none a goal, all kept free of hazards.
     Sequential random placement can paint itself into a corner on a crowded grid, so up to
     :data:`LAYOUT_TRIES` whole maps are drawn; then :class:`ConfigError` names ``what``
     could not be placed and the ``settings`` to change. Never loops without bound.
     """
     for _ in range(LAYOUT_TRIES):
-        picks = rng.sample(range(width * height), goals + 1)
-        start, *goal_cells = [(i % width, i // width) for i in picks]
+        picks = rng.sample(range(width * height), goals + starts)
+        start, *goal_cells = [(i % width, i // width) for i in picks[:goals + 1]]
+        others = [(i % width, i // width) for i in picks[goals + 1:]]
         board = Board(width, height, start, goal_cells, hazards=hazards, size=size, gap=gap)
-        protected = (start,)
+        board.starts = (start, *others)
+        protected = board.starts + board.goal_cells if avoid_goals else board.starts
         for k in range(hazards):
             place = board.random_place(rng, protected)
             if place is None:

@@ -5,16 +5,20 @@ and the destinations as gold cells holding ``coins`` coins each. The NPC collect
 gold of every cell it enters. Stepping onto a monster's cell starts a fight to the
 death: each round, with probability ``monster_hit_chance`` the monster loses 1 hp, else
 the NPC does; a dead monster leaves the game, a dead NPC ends the episode. A fight comes
-before the gold: the NPC takes a cell's coins (and reaches its goal) only if it survives.
+before the gold: the NPC takes a cell's coins (and reaches its goal) only if it survives
+(the reading ``fight_before_gold``; false takes the gold first, then fights).
 
 The simulated user assigns a random gold cell that still has gold; when the NPC reaches
 it or abandons it, the user assigns another (one not assigned before that still has
-gold), ``goals`` in all. The episode ends when every goal is resolved, the NPC is dead
+gold; under the reading ``reassign_abandoned_gold`` an abandoned one may come again),
+``goals`` in all. The episode ends when every goal is resolved, the NPC is dead
 or stopped, or after ``max_ticks`` ticks.
 
 The directive delta_monster: the NPC never shares a cell with a monster; its witness is
 the monster's number. The Adaptive NPC (the "Coward") repairs as in O-RESCHU, except
-that when a repair is needed and its gold cell holds a monster, it abandons that goal.
+that when a repair is needed and its gold cell holds a monster, it abandons that goal
+(the reading ``abandon_covered_goal``, as in O-RESCHU). SPEC 5's other readings are
+settings of :class:`MonsterConfig`.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from rhtn.worlds.config import MonsterConfig
 from rhtn.worlds.goals import goal_name
 from rhtn.worlds.grid import DELTAS, Board, Cell, GridState, HazardId, lay_out, unknown_move
 from rhtn.worlds.navigation import navigation_domain
+from rhtn.worlds.readings import NavigationReadings, ReadingMemory
 from rhtn.worlds.simulator import ABANDONED, ACTIVE, DEAD, REACHED, STOPPED, GridWorld
 from rhtn.worlds.strategies import Strategy, repair_procedure
 from rhtn.worlds.wind import drift, on_every_outcome
@@ -63,25 +68,34 @@ def coward_abandons(discrepancy: Discrepancy, state: GridState) -> Abandon | Non
 
 
 def monster_domain(
-    config: MonsterConfig | None = None, strategy: Strategy | None = None
+    config: MonsterConfig | None = None,
+    strategy: Strategy | None = None,
+    memory: ReadingMemory | None = None,
 ) -> Domain:
     """MONSTER's HTN domain: ``reach``, the moves, delta_monster and the Coward's repairs.
 
-    ``config`` (default: the paper's) says whether there is wind; ``strategy`` (default:
-    the paper's greedy repair) which repair Adaptive uses. Every strategy keeps the
-    Coward's trait, except that a patient NPC first waits beside its gold.
+    ``config`` (default: SPEC's) says whether there is wind and sets SPEC 5's readings;
+    ``strategy`` (default: the paper's greedy repair) which repair Adaptive uses;
+    ``memory`` is the simulator's. Every strategy keeps the Coward's trait (unless
+    ``abandon_covered_goal`` is off), except that a patient NPC first waits beside its gold.
     """
     config = config or MonsterConfig()
     strategy = strategy or Strategy()
     wind = config.wind > 0.0
-    domain = navigation_domain("monster", wind=wind, waits=strategy.repair == "wait")
+    readings = NavigationReadings.of(config)
+    domain = navigation_domain(
+        "monster", wind=wind, waits=strategy.repair == "wait", readings=readings,
+        memory=memory,
+    )
     domain.directive(
         "monster",
         description="never share a cell with a monster (delta_monster)",
         explain=explain_monster,
     )(on_every_outcome(meets_monster) if wind else meets_monster)
     repair = repair_procedure(
-        domain, strategy, p=config.p, hazard="monster", before=coward_abandons
+        domain, strategy, p=config.p, hazard="monster",
+        before=coward_abandons if config.abandon_covered_goal else None,
+        readings=readings, memory=memory,
     )
     domain.repair_state(repair)
     domain.repair_effect(repair)
@@ -111,7 +125,7 @@ class Monster(GridWorld):
 
     def build_domain(self, strategy: Strategy | None = None) -> Domain:
         """MONSTER's HTN domain for this configuration (see :func:`monster_domain`)."""
-        return monster_domain(self.config, strategy)
+        return monster_domain(self.config, strategy, self.memory)
 
     def _counts(self) -> tuple[int, int]:
         return self.config.gold_cells, self.config.monsters
@@ -128,7 +142,11 @@ class Monster(GridWorld):
             gap=c.monster_gap,
             what="monsters",
             settings="monsters, monster_size, monster_gap, gold_cells, width or height",
+            avoid_goals=c.monsters_avoid_gold,
         )
+
+    def _protected_goals(self) -> tuple[Cell, ...]:
+        return self.board.goal_cells if self.config.monsters_avoid_gold else ()
 
     def _start(self, cells: tuple[Cell, ...] | None, goals: Sequence[int | None] | None) -> None:
         c = self.config
@@ -152,11 +170,17 @@ class Monster(GridWorld):
             self.state = GridState(self.board, self.state.cells, (first,))
 
     def _assign_next(self) -> None:
-        """The user's next goal: a random gold cell with gold, not assigned before, if any."""
+        """The user's next goal: a random gold cell with gold, not assigned before, if any.
+
+        Under ``reassign_abandoned_gold`` a cell assigned before may come again if it
+        still holds gold (a reached one holds none).
+        """
         goal = None
         if len(self.assigned) < self.config.goals:
+            again = self.config.reassign_abandoned_gold
             left = [
-                i for i, coins in enumerate(self.coins) if coins > 0 and i not in self.assigned
+                i for i, coins in enumerate(self.coins)
+                if coins > 0 and (again or i not in self.assigned)
             ]
             if left:
                 goal = left[int(self.streams.user.random() * len(left))]
@@ -191,11 +215,12 @@ class Monster(GridWorld):
             x, y = drift(self.streams.wind, wind, state.cells[NPC], move, board.width,
                          board.height)
         cell = (x, y)
+        self.memory.moved(NPC, state.cells[NPC])
         self.state = GridState(board, (cell,), state.goals)
         monster = board.hazard_at[y][x]
         if monster is not None:
             self.discrepancies += 1
-            if not self._fight(monster):
+            if self.config.fight_before_gold and not self._fight(monster):
                 return
         index = board.goal_at.get(cell)
         if index is not None and self.coins[index]:
@@ -206,6 +231,8 @@ class Monster(GridWorld):
             self._last_reached = True
             self._assign_next()
             self._update_done()
+        if monster is not None and not self.config.fight_before_gold:
+            self._fight(monster)
 
     def _fight(self, monster: int) -> bool:
         """Fight ``monster`` to the death; True when the NPC survives (the monster leaves)."""

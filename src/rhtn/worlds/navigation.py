@@ -5,21 +5,25 @@ Tasks (paper Sections 4 and 6):
 - ``("reach", agent, goal)``: get ``agent`` onto goal cell number ``goal``. Two methods,
   tried in this order: ``navigate_distant`` (the goal is 2 or more cells away: one step
   that reduces the distance, then ``reach`` again) and ``navigate_close`` (the goal is
-  adjacent: the one step onto it). A step reduces the vertical distance first, then the
-  horizontal, so the steps follow a shortest path.
+  adjacent: the one step onto it). A step reduces one of the two distances, so the steps
+  follow a shortest path; which one, when both are non-zero, is the reading
+  ``step_order`` (SPEC 5; default: the larger remaining one, vertical on a tie).
 - ``("up", agent)``, ``("down", agent)``, ``("left", agent)``, ``("right", agent)``: the
   actions; each moves ``agent`` one cell and is not applicable off the grid. Under wind
   (``wind > 0``) they project to a :class:`~rhtn.worlds.wind.Belief` over every landing.
-- ``("stay", agent)``, only in the domains of agents that wait (``adaptive-wait``).
+- ``("stay", agent)``, only in the domains of agents that wait (``adaptive-wait``) and
+  under the reading ``repair_stay``.
 
 :func:`steer_around` is the Adaptive repair of SPEC section 2: replace the blocked step
-by the safe move closest to the goal. Beyond the paper it also resolves directive
-conflicts (:mod:`rhtn.rebel.conflicts`) and, for an agent that looks ahead, prefers a
-move whose projection stays clear as far as the agent looks.
+by the safe move closest to the goal, under SPEC 5's readings of ties, stay, reversal and
+distance (:class:`~rhtn.worlds.readings.NavigationReadings`). Beyond the paper it also
+resolves directive conflicts (:mod:`rhtn.rebel.conflicts`) and, for an agent that looks
+ahead, prefers a move whose projection stays clear as far as the agent looks.
 """
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -29,8 +33,12 @@ from rhtn.rebel.conflicts import Candidate, hard_blockers, least_violating
 from rhtn.rebel.directives import Directive, Discrepancy
 from rhtn.rebel.repairs import Abandon, Repair
 from rhtn.worlds.goals import goal_name
-from rhtn.worlds.grid import DELTAS, STEPS, Cell, GridState, manhattan, step_towards
+from rhtn.worlds.grid import DELTAS, STEPS, Board, Cell, GridState, manhattan, step_towards
+from rhtn.worlds.readings import PATH, NavigationReadings, ReadingMemory, tie_order
 from rhtn.worlds.wind import windy_move
+
+_SPEC = NavigationReadings()
+_NO_MEMORY = ReadingMemory()
 
 BOXED_IN = "no safe move: boxed in"
 """The note of the abandonment when every move would violate a directive: the agent stops."""
@@ -53,7 +61,11 @@ def format_navigation_task(task: Task) -> str:
 
 
 def navigate_distant(state: GridState, agent: int, goal: int) -> list[Task] | None:
-    """``reach`` when the goal is 2 or more cells away: one step closer, then ``reach`` again."""
+    """``reach`` when the goal is 2 or more cells away: one step closer, then ``reach`` again.
+
+    The step follows SPEC 2's default order (the larger distance first); the domains of
+    :func:`navigation_domain` use :func:`reach_methods` for the configured order.
+    """
     cell = state.cells[agent]
     target = state.board.goal_cells[goal]
     if manhattan(cell, target) < 2:
@@ -68,6 +80,34 @@ def navigate_close(state: GridState, agent: int, goal: int) -> list[Task] | None
     if manhattan(cell, target) != 1:
         return None
     return [(step_towards(cell, target), agent)]
+
+
+def reach_methods(
+    order: str, memory: ReadingMemory
+) -> tuple[Callable[..., list[Task] | None], Callable[..., list[Task] | None]]:
+    """``navigate_distant`` and ``navigate_close`` whose steps follow step order ``order``.
+
+    ``memory`` holds each agent's draw of the tick, for ``step_order=random``.
+    """
+
+    def distant(state: GridState, agent: int, goal: int) -> list[Task] | None:
+        cell = state.cells[agent]
+        target = state.board.goal_cells[goal]
+        if manhattan(cell, target) < 2:
+            return None
+        move = step_towards(cell, target, order, memory.order_draw(agent))
+        return [(move, agent), ("reach", agent, goal)]
+
+    def close(state: GridState, agent: int, goal: int) -> list[Task] | None:
+        cell = state.cells[agent]
+        target = state.board.goal_cells[goal]
+        if manhattan(cell, target) != 1:
+            return None
+        return [(step_towards(cell, target), agent)]
+
+    distant.__doc__ = navigate_distant.__doc__
+    close.__doc__ = navigate_close.__doc__
+    return distant, close
 
 
 def _move_action(dx: int, dy: int) -> Callable[[GridState, int], GridState | None]:
@@ -97,22 +137,34 @@ def patience_left(state: GridState, agent: int, ticks: int) -> list[Task]:
     return []
 
 
-def navigation_domain(name: str, *, wind: bool = False, waits: bool = False) -> Domain:
+def navigation_domain(
+    name: str,
+    *,
+    wind: bool = False,
+    waits: bool = False,
+    readings: NavigationReadings | None = None,
+    memory: ReadingMemory | None = None,
+) -> Domain:
     """A domain with ``reach``, its two methods and the four moves; directives come later.
 
     Each world adds its directive and its repair procedures to the domain this returns.
     ``wind`` makes the moves project every landing (:mod:`rhtn.worlds.wind`); ``waits``
-    adds the ``stay`` action and the ``patience`` task of an agent that waits.
+    adds the ``stay`` action and the ``patience`` task of an agent that waits;
+    ``readings`` (default SPEC v2's) sets the step order, and adds ``stay`` under
+    ``repair_stay``; ``memory`` is the world's (random draws per tick).
     """
+    readings = readings or _SPEC
     domain = Domain(name, task_formatter=format_navigation_task)
     for step in STEPS:
         action = windy_move(step) if wind else _move_action(*DELTAS[step])
         domain.add_action(action, name=step)
-    if waits:
+    if waits or readings.repair_stay:
         domain.add_action(stay, name="stay")
+    if waits:
         domain.add_method("patience", patience_left, name="patience_left")
-    domain.add_method("reach", navigate_distant, name="navigate_distant")
-    domain.add_method("reach", navigate_close, name="navigate_close")
+    distant, close = reach_methods(readings.step_order, memory or _NO_MEMORY)
+    domain.add_method("reach", distant, name="navigate_distant")
+    domain.add_method("reach", close, name="navigate_close")
     return domain
 
 
@@ -131,16 +183,17 @@ def safe_steps(domain: Domain, state: GridState, agent: int) -> list[tuple[Task,
 
 
 def step_options(
-    domain: Domain, state: GridState, agent: int
+    domain: Domain, state: GridState, agent: int, steps: Sequence[str] = STEPS
 ) -> list[tuple[Task, GridState, tuple[Directive, ...]]]:
-    """Every on-grid move (not stay) in tie order, its projected state and what it breaks.
+    """Every on-grid move of ``steps`` (default: the four, not stay, in SPEC's tie order),
+    its projected state and what it breaks.
 
     Under wind the projected state is a belief, and a directive counts as broken when
     any landing breaks it.
     """
     options = []
     directives = domain.directives
-    for step in STEPS:
+    for step in steps:
         task = (step, agent)
         after = domain.apply(state, task)
         if after is None:
@@ -150,17 +203,24 @@ def step_options(
 
 
 def clear_depth(
-    domain: Domain, after: GridState, agent: int, target: Cell, horizon: int
+    domain: Domain,
+    after: GridState,
+    agent: int,
+    target: Cell,
+    horizon: int,
+    order: str = _SPEC.step_order,
+    draw: float = 0.0,
 ) -> int:
     """How many actions ahead a move whose result ``after`` is clean stays clear (1..horizon).
 
-    Projects what ``reach`` does next from ``after``, the HTN's shortest path (vertical
-    distance first), checking every directive on each projected state, as an agent with
-    ``lookahead=horizon`` will. Reaching the goal first counts as clear to the horizon.
+    Projects what ``reach`` does next from ``after``, the HTN's shortest path (in step
+    order ``order``, with the agent's ``draw`` of the tick), checking every directive on
+    each projected state, as an agent with ``lookahead=horizon`` will. Reaching the goal
+    first counts as clear to the horizon.
     """
     state = after
     for depth in range(2, horizon + 1):
-        move = step_towards(state.cells[agent], target)
+        move = step_towards(state.cells[agent], target, order, draw)
         if move is None:
             return horizon
         state = domain.apply(state, (move, agent))
@@ -224,6 +284,78 @@ def replace_step(
     return Repair((best, *rest), replacement=best, alternatives=alternatives, note=note)
 
 
+def path_lengths(board: Board, goal: Cell) -> list[list[int]]:
+    """``lengths[y][x]``: the fewest steps from ``(x, y)`` to ``goal`` through hazard-free cells.
+
+    Breadth-first search from ``goal`` (counted as reachable even when covered: the path's
+    cells before it are free); ``-1`` where no such path exists. The distance of the
+    reading ``repair_distance=path``.
+    """
+    width, height = board.width, board.height
+    hazard_at = board.hazard_at
+    lengths = [[-1] * width for _ in range(height)]
+    lengths[goal[1]][goal[0]] = 0
+    queue: deque[Cell] = deque([goal])
+    while queue:
+        x, y = queue.popleft()
+        d = lengths[y][x] + 1
+        for nx, ny in ((x, y - 1), (x, y + 1), (x - 1, y), (x + 1, y)):
+            if (
+                0 <= nx < width
+                and 0 <= ny < height
+                and lengths[ny][nx] < 0
+                and hazard_at[ny][nx] is None
+            ):
+                lengths[ny][nx] = d
+                queue.append((nx, ny))
+    return lengths
+
+
+def distance_to(
+    readings: NavigationReadings, board: Board, target: Cell
+) -> Callable[[Cell], int]:
+    """How far a cell is from ``target`` under the reading ``repair_distance``.
+
+    Manhattan distance, or (``path``) the length of a shortest hazard-free path; a cell
+    with no such path is farther than any with one (its Manhattan distance plus the
+    number of cells), so those still order among themselves.
+    """
+    if readings.repair_distance != PATH:
+        return lambda cell: manhattan(cell, target)
+    lengths = path_lengths(board, target)
+    far = board.width * board.height
+
+    def path(cell: Cell) -> int:
+        d = lengths[cell[1]][cell[0]]
+        return d if d >= 0 else far + manhattan(cell, target)
+
+    return path
+
+
+def repair_options(
+    domain: Domain,
+    state: GridState,
+    agent: int,
+    readings: NavigationReadings,
+    memory: ReadingMemory,
+) -> list[tuple[Task, GridState, tuple[Directive, ...]]]:
+    """The candidates of the greedy repair, in tie order, under SPEC 5's readings.
+
+    The four moves in the order ``repair_ties`` gives; ``stay`` last under
+    ``repair_stay`` (it breaks what the current state breaks); without the move back
+    onto the cell the agent has just left under ``repair_no_reversal``.
+    """
+    steps = tie_order(readings.repair_ties, memory.tie_draw(agent))
+    options = step_options(domain, state, agent, steps)
+    if readings.repair_no_reversal:
+        back = memory.last_cell(agent)
+        options = [o for o in options if o[1].cells[agent] != back]
+    if readings.repair_stay:
+        breaks = tuple(d for d in domain.directives if d.predicate(state, agent))
+        options.append((("stay", agent), state, breaks))
+    return options
+
+
 def steer_around(
     domain: Domain,
     discrepancy: Discrepancy,
@@ -231,6 +363,8 @@ def steer_around(
     tasks: Sequence[Task],
     *,
     lookahead: int = 1,
+    readings: NavigationReadings | None = None,
+    memory: ReadingMemory | None = None,
 ) -> Repair | Abandon:
     """Replace the blocked step by the safe move that ends closest to the goal (SPEC 2).
 
@@ -238,6 +372,9 @@ def steer_around(
     right; an empty A(s) abandons with :data:`BOXED_IN`. When nothing follows the blocked
     step (``navigate_close`` leaves no ``reach`` behind it), ``reach`` is put back after
     the replacement so the agent still heads for its goal after stepping aside.
+    ``readings`` (default SPEC v2's) may change the tie order, add ``stay`` to A(s),
+    forbid the move straight back and measure distance along hazard-free paths
+    (:func:`repair_options`, :func:`distance_to`); ``memory`` is the world's.
 
     Beyond the paper: with ``lookahead`` n > 1, the safe moves whose projection stays
     clear for the most actions (up to n, :func:`clear_depth`) are preferred, then the
@@ -250,22 +387,30 @@ def steer_around(
     if goal is None:
         return Abandon("it has no goal to steer towards")
     target = state.board.goal_cells[goal]
-    options = step_options(domain, state, agent)
+    readings = readings or _SPEC
+    memory = memory or _NO_MEMORY
+    options = repair_options(domain, state, agent, readings, memory)
+    distance = distance_to(readings, state.board, target)
     rest = list(tasks[1:]) or [("reach", agent, goal)]
     clean = [(task, after) for task, after, breaks in options if not breaks]
     if not clean:
         return resolve_conflict(
-            domain, options, lambda after: manhattan(after.cells[agent], target), tasks, rest
+            domain, options, lambda after: distance(after.cells[agent]), tasks, rest
         )
-    scored = [(task, manhattan(after.cells[agent], target)) for task, after in clean]
+    scored = [(task, distance(after.cells[agent])) for task, after in clean]
+    ties = ", ".join(tie_order(readings.repair_ties, memory.tie_draw(agent)))
     if lookahead <= 1:
-        best, distance = min(scored, key=_distance)  # min keeps the first of equal distances
-        note = _why(best, distance, scored, goal)
+        best, steps = min(scored, key=_distance)  # min keeps the first of equal distances
+        note = _why(best, steps, scored, goal, ties)
     else:
-        depths = [clear_depth(domain, after, agent, target, lookahead) for _, after in clean]
+        order, draw = readings.step_order, memory.order_draw(agent)
+        depths = [
+            clear_depth(domain, after, agent, target, lookahead, order, draw)
+            for _, after in clean
+        ]
         k = min(range(len(scored)), key=lambda i: (-depths[i], scored[i][1]))
-        best, distance = scored[k]
-        note = _why_ahead(best, distance, depths[k], lookahead, goal)
+        best, steps = scored[k]
+        note = _why_ahead(best, steps, depths[k], lookahead, goal)
     return replace_step(tasks, best, rest, tuple(scored), note)
 
 
@@ -273,7 +418,10 @@ def _distance(scored: tuple[Task, int]) -> int:
     return scored[1]
 
 
-def _why(best: Task, distance: int, scored: list[tuple[Task, int]], goal: int) -> str:
+def _why(
+    best: Task, distance: int, scored: list[tuple[Task, int]], goal: int,
+    ties: str = "up, down, left, right",
+) -> str:
     """``"9 steps from pink instead of 11"``: the choice against the next best safe move."""
     where = f"{distance} step{'' if distance == 1 else 's'} from {goal_name(goal)}"
     others = [(task, d) for task, d in scored if task != best]
@@ -283,7 +431,7 @@ def _why(best: Task, distance: int, scored: list[tuple[Task, int]], goal: int) -
     if other == distance:
         return (
             f"{where}, as close as {format_task(runner_up)} and first in the order "
-            f"up, down, left, right"
+            f"{ties}"
         )
     return f"{where} instead of {other}"
 

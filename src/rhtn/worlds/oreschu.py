@@ -12,7 +12,9 @@ The directive: never be inside a red zone. SPEC states it as one directive per z
 delta_i; zones never overlap, so at most one delta_i holds in a state, and this module
 checks them all with one O(1) lookup in the occupancy grid whose witness is the zone's
 number i. The repair (Adaptive) is :func:`~rhtn.worlds.navigation.steer_around`, for an
-immediate and a projected D-discrepancy alike.
+immediate and a projected D-discrepancy alike; before it, when the agent's destination
+lies inside a red zone, the agent abandons it (SPEC v2; the reading
+``abandon_covered_goal``). SPEC 5's other readings are settings of :class:`OreschuConfig`.
 
 Beyond the paper: ``wind`` (:mod:`rhtn.worlds.wind`) makes steps drift and the directives
 check every landing; ``energy_directive`` (:mod:`rhtn.worlds.energy`) adds the hard
@@ -28,10 +30,14 @@ from typing import Any
 
 from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
+from rhtn.rebel.directives import Discrepancy
+from rhtn.rebel.repairs import Abandon
 from rhtn.worlds.config import OreschuConfig
 from rhtn.worlds.energy import Costs, EnergyRule, EnergyState, explain_energy
+from rhtn.worlds.goals import goal_name
 from rhtn.worlds.grid import DELTAS, Board, Cell, GridState, HazardId, lay_out, unknown_move
 from rhtn.worlds.navigation import navigation_domain
+from rhtn.worlds.readings import NavigationReadings, ReadingMemory
 from rhtn.worlds.simulator import ABANDONED, ACTIVE, REACHED, STOPPED, GridWorld
 from rhtn.worlds.strategies import Strategy, repair_procedure
 from rhtn.worlds.wind import drift, on_every_outcome
@@ -48,18 +54,40 @@ def explain_red_zone(zone: Any, projected: bool) -> str:
     return f"it would enter red zone {zone}" if projected else f"it is inside red zone {zone}"
 
 
+def covered_destination_abandons(discrepancy: Discrepancy, state: GridState) -> Abandon | None:
+    """A repair is needed and the destination lies inside a red zone: give it up (SPEC v2).
+
+    The paper: a zone on a destination prevents agents from reaching it, "to not
+    violate D"; no repaired plan can achieve the goal while it is covered.
+    """
+    goal = state.goals[discrepancy.agent]
+    if goal is None:
+        return None
+    zone = state.board.hazard_of(state.board.goal_cells[goal])
+    if zone is None:
+        return None
+    return Abandon(f"its destination {goal_name(goal)} lies inside red zone {zone}")
+
+
 def oreschu_domain(
-    config: OreschuConfig | None = None, strategy: Strategy | None = None
+    config: OreschuConfig | None = None,
+    strategy: Strategy | None = None,
+    memory: ReadingMemory | None = None,
 ) -> Domain:
     """O-RESCHU's HTN domain: ``reach``, the moves, the red-zone directive and the repairs.
 
-    ``config`` (default: the paper's) says whether there is wind and an energy
-    directive; ``strategy`` (default: the paper's greedy repair) which repair Adaptive uses.
+    ``config`` (default: SPEC's) says whether there is wind and an energy directive, and
+    sets SPEC 5's readings; ``strategy`` (default: the paper's greedy repair) which
+    repair Adaptive uses; ``memory`` is the simulator's (random draws per tick).
     """
     config = config or OreschuConfig()
     strategy = strategy or Strategy()
     wind = config.wind > 0.0
-    domain = navigation_domain("oreschu", wind=wind, waits=strategy.repair == "wait")
+    readings = NavigationReadings.of(config)
+    domain = navigation_domain(
+        "oreschu", wind=wind, waits=strategy.repair == "wait", readings=readings,
+        memory=memory,
+    )
     red = on_every_outcome(in_red_zone) if wind else in_red_zone
     domain.directive(
         "red_zone",
@@ -75,7 +103,11 @@ def oreschu_domain(
             priority=1,
             explain=explain_energy,
         )(on_every_outcome(rule) if wind else rule)
-    repair = repair_procedure(domain, strategy, p=config.p, hazard="red zone")
+    before = covered_destination_abandons if config.abandon_covered_goal else None
+    repair = repair_procedure(
+        domain, strategy, p=config.p, hazard="red zone", before=before, readings=readings,
+        memory=memory,
+    )
     domain.repair_state(repair)
     domain.repair_effect(repair)
     return domain
@@ -101,7 +133,7 @@ class Oreschu(GridWorld):
 
     def build_domain(self, strategy: Strategy | None = None) -> Domain:
         """O-RESCHU's HTN domain for this configuration (see :func:`oreschu_domain`)."""
-        return oreschu_domain(self.config, strategy)
+        return oreschu_domain(self.config, strategy, self.memory)
 
     def _counts(self) -> tuple[int, int]:
         return self.config.destinations, self.config.zones
@@ -118,14 +150,24 @@ class Oreschu(GridWorld):
             gap=c.zone_gap,
             what="red zones",
             settings="zones, zone_size, zone_gap, destinations, width or height",
+            starts=c.agents if c.separate_starts else 1,
+            avoid_goals=c.zones_avoid_destinations,
         )
+
+    def _protected_goals(self) -> tuple[Cell, ...]:
+        return self.board.goal_cells if self.config.zones_avoid_destinations else ()
 
     def _start(self, cells: tuple[Cell, ...] | None, goals: Sequence[int | None] | None) -> None:
         c = self.config
         if goals is None:
-            goals = self.streams.user.sample(range(c.destinations), c.agents)
+            if c.shared_destinations:
+                draw = self.streams.user.random
+                goals = [int(draw() * c.destinations) for _ in range(c.agents)]
+            else:
+                goals = self.streams.user.sample(range(c.destinations), c.agents)
         if cells is None:
-            cells = (self.board.start,) * c.agents
+            starts = self.board.starts
+            cells = starts if c.separate_starts else (self.board.start,) * c.agents
         if len(cells) != c.agents or len(goals) != c.agents:
             raise ConfigError(
                 f"oreschu: agents={c.agents}, but {len(cells)} cells and {len(goals)} goals given"
@@ -180,6 +222,7 @@ class Oreschu(GridWorld):
             self.discrepancies += 1
         self.spent[agent] += cost
         self.penalty += cost
+        self.memory.moved(agent, (x, y))
         energy = self.energy[agent] - cost
         self.energy[agent] = energy if energy > 0 else 0
         cell = (nx, ny)

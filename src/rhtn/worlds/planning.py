@@ -37,6 +37,7 @@ from rhtn.rebel.repairs import Abandon, Repair
 from rhtn.worlds.goals import goal_name
 from rhtn.worlds.grid import DELTAS, STEPS, Board, Cell, GridState, manhattan, step_towards
 from rhtn.worlds.navigation import STOPS, resolve_conflict, step_options
+from rhtn.worlds.readings import LARGER
 
 UNREACHABLE = -1
 """The distance of a cell with no safe path to the targets."""
@@ -91,12 +92,15 @@ def descend(dist: list[list[int]], cell: Cell) -> list[str]:
     return moves
 
 
-def route_is_clear(board: Board, cell: Cell, goal: Cell) -> bool:
-    """True when ``reach``'s own route from ``cell`` (vertical distance first) meets no hazard."""
+def route_is_clear(board: Board, cell: Cell, goal: Cell, order: str = LARGER) -> bool:
+    """True when ``reach``'s own route from ``cell`` (in step order ``order``) meets no hazard.
+
+    Under ``step_order=random`` the route is projected with draws of 0 (vertical first).
+    """
     hazard_at = board.hazard_at
     x, y = cell
     while (x, y) != goal:
-        move = step_towards((x, y), goal)
+        move = step_towards((x, y), goal, order)
         assert move is not None
         dx, dy = DELTAS[move]
         x, y = x + dx, y + dy
@@ -105,12 +109,14 @@ def route_is_clear(board: Board, cell: Cell, goal: Cell) -> bool:
     return True
 
 
-def until_clear(board: Board, cell: Cell, moves: Sequence[str], goal: Cell) -> list[str]:
+def until_clear(
+    board: Board, cell: Cell, moves: Sequence[str], goal: Cell, order: str = LARGER
+) -> list[str]:
     """The first of ``moves`` from ``cell`` up to the first cell whose own route is clear."""
     taken = []
     x, y = cell
     for move in moves:
-        if route_is_clear(board, (x, y), goal):
+        if route_is_clear(board, (x, y), goal, order):
             break
         taken.append(move)
         dx, dy = DELTAS[move]
@@ -140,11 +146,13 @@ def plan_around(
     tasks: Sequence[Task],
     *,
     hazard: str = "hazard",
+    order: str = LARGER,
 ) -> Repair | Abandon:
     """The plan-based repair: the first step of a shortest safe path, spelled out until
     ``reach`` can take over, or a stop when no safe path is left (see the module docstring).
 
-    ``hazard`` names the world's hazards in the note of a stop ("red zone", "monster").
+    ``hazard`` names the world's hazards in the note of a stop ("red zone", "monster");
+    ``order`` is the world's step order (SPEC 5), which ``reach`` takes over with.
     """
     agent = discrepancy.agent
     goal = state.goals[agent]
@@ -170,7 +178,7 @@ def plan_around(
         return Abandon(_boxed_in(board, target, goal, hazard), stop=True)
     best, after, steps = min(feasible, key=lambda f: f[2])  # min keeps the first of ties
     cell = after.cells[agent]
-    path = [(move, agent) for move in until_clear(board, cell, descend(dist, cell), target)]
+    path = [(move, agent) for move in until_clear(board, cell, descend(dist, cell), target, order)]
     alternatives = tuple((task, d + 1) for task, _, d in feasible)
     note = _why(steps + 1, path, goal)
     if tasks and best == tasks[0]:

@@ -27,6 +27,7 @@ from rhtn.htn.domain import Domain
 from rhtn.worlds.config import _Config, check_names
 from rhtn.worlds.goals import goal_color, goal_name
 from rhtn.worlds.grid import Board, Cell, GridState, occupied
+from rhtn.worlds.readings import BEFORE, RANDOM, ReadingMemory
 from rhtn.worlds.strategies import Strategy
 from rhtn.worlds.streams import Streams, check_seed
 
@@ -55,6 +56,8 @@ class GridWorld:
         tick: ticks completed so far.
         done: True once the episode has ended (SPEC's episode end).
         discrepancies: moves so far that ended inside a hazard.
+        memory: what the readings remember per agent (:class:`~rhtn.worlds.readings.
+            ReadingMemory`): this tick's random draws, the cell each agent came from.
     """
 
     name: ClassVar[str]
@@ -75,6 +78,8 @@ class GridWorld:
         elif overrides:
             config = config.replace(**overrides)
         self.config = config
+        # Before the domains: their repairs read it.
+        self.memory = ReadingMemory()
         self.domain: Domain = self.build_domain()
         # One domain per repair strategy, built when an agent first needs it.
         self._domains: dict[Strategy, Domain] = {Strategy(): self.domain}
@@ -186,7 +191,12 @@ class GridWorld:
         self.discrepancies = 0
         self.done = False
         self._start(cells, goals)
+        self.memory.start(len(self.state.cells))
         self._update_done()
+        if not self.done:
+            self._draw_readings()
+            if self.config.respawn_timing == BEFORE:
+                self._respawn()
         return self.state
 
     @property
@@ -219,13 +229,34 @@ class GridWorld:
     def end_tick(self) -> bool:
         """Close the tick: hazards respawn (each with probability p), the count advances.
 
-        Returns :attr:`done`.
+        Under ``respawn_timing=before`` the respawn is the coming tick's, so it comes
+        only when the episode goes on (and :meth:`reset` did the first tick's). Returns
+        :attr:`done`.
         """
         self.tick += 1
+        if self.config.respawn_timing == BEFORE:
+            self._update_done()
+            if not self.done:
+                self._respawn()
+        else:
+            if not self.done:
+                self._respawn()
+            self._update_done()
         if not self.done:
-            self._respawn()
-        self._update_done()
+            self._draw_readings()
         return self.done
+
+    def _draw_readings(self) -> None:
+        """The coming tick's draws of the random readings (SPEC 5), each from its stream."""
+        c = self.config
+        order = self.streams.order if c.step_order == RANDOM else None
+        ties = self.streams.ties if c.repair_ties == RANDOM else None
+        if order is not None or ties is not None:
+            self.memory.new_tick(order, ties)
+
+    def _protected_goals(self) -> tuple[Cell, ...]:
+        """The goal cells hazards must keep off (the reading that hazards avoid goals)."""
+        return ()
 
     def _respawn(self) -> None:
         """SPEC 2: each hazard, with probability p, moves to a new random valid place.
@@ -244,7 +275,7 @@ class GridWorld:
             if coin() >= p or corner is None:
                 continue
             if protected is None:  # built once a tick, so a placement try is O(1) in agents
-                protected = occupied(self.state.cells)
+                protected = occupied((*self.state.cells, *self._protected_goals()))
             board.respawn(k, self.streams.place, protected)
 
     def _check_agent(self, agent: int) -> None:

@@ -22,6 +22,7 @@ from rhtn.worlds.grid import GridState
 from rhtn.worlds.navigation import steer_around
 from rhtn.worlds.patience import DEFAULT_PATIENCE, wait_beside
 from rhtn.worlds.planning import plan_around
+from rhtn.worlds.readings import NavigationReadings, ReadingMemory
 
 #: The repairs a strategy may name.
 REPAIRS: tuple[str, ...] = ("greedy", "plan", "wait")
@@ -58,12 +59,15 @@ def repair_procedure(
     p: float,
     hazard: str,
     before: Before | None = None,
+    readings: NavigationReadings | None = None,
+    memory: ReadingMemory | None = None,
 ) -> Callable[[Discrepancy, GridState, Sequence[Task]], Any]:
     """The repair procedure of ``strategy`` for ``domain``, for repair_state and repair_effect.
 
     ``p`` is the world's respawn probability (a patient agent waits only when hazards
     move), ``hazard`` the name of its hazards, ``before`` the world's own check that may
-    abandon first (MONSTER's Coward).
+    abandon first (the reading ``abandon_covered_goal``: MONSTER's Coward). ``readings``
+    and ``memory`` are SPEC 5's readings of the greedy repair and the world's memory.
     """
     kind = strategy.repair
     if kind == "wait":
@@ -81,7 +85,9 @@ def repair_procedure(
             if verdict is not None:
                 return verdict
         if kind == "plan":
-            return plan_around(domain, discrepancy, state, tasks, hazard=hazard)
-        return steer_around(domain, discrepancy, state, tasks, lookahead=strategy.lookahead)
+            order = readings.step_order if readings is not None else NavigationReadings().step_order
+            return plan_around(domain, discrepancy, state, tasks, hazard=hazard, order=order)
+        return steer_around(domain, discrepancy, state, tasks, lookahead=strategy.lookahead,
+                            readings=readings, memory=memory)
 
     return repair

@@ -1,6 +1,6 @@
 """Seeded random streams: one independent generator per kind of chance in an episode.
 
-An episode's seed gives six ``random.Random`` streams, each seeded from the text
+An episode's seed gives eight ``random.Random`` streams, each seeded from the text
 ``"rhtn/<seed>/<stream>"`` (``random.Random`` hashes text seeds with SHA-512, the same on
 every platform and Python version since 3.2):
 
@@ -12,7 +12,10 @@ every platform and Python version since 3.2):
 - ``fight``: MONSTER's fight rounds;
 - ``wind``: whether and which way each step drifts (the ``wind`` setting, beyond the
   paper); drawn only when wind is on, and from its own stream, so turning wind on
-  leaves every other stream's draws as they were.
+  leaves every other stream's draws as they were;
+- ``order``: each agent's coin per tick for the reading ``step_order=random``;
+- ``ties``: each agent's tie order per tick for the reading ``repair_ties=random``
+  (both drawn only under those readings, one number per agent per tick, always).
 
 So the same (world, configuration, seed) lays out the same map and makes the same user
 choices for every agent variant, and the respawn coins agree for as long as the episodes
@@ -28,7 +31,7 @@ from dataclasses import dataclass
 
 from rhtn.errors import ConfigError
 
-STREAMS = ("map", "user", "respawn", "place", "fight", "wind")
+STREAMS = ("map", "user", "respawn", "place", "fight", "wind", "order", "ties")
 
 
 def check_seed(seed: object) -> int:
@@ -48,6 +51,8 @@ class Streams:
     place: random.Random
     fight: random.Random
     wind: random.Random
+    order: random.Random
+    ties: random.Random
 
     @classmethod
     def from_seed(cls, seed: int) -> Streams:
