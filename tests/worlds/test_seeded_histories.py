@@ -7,6 +7,11 @@ the projected states that share the agents' cells went in; any change to the see
 (placement, respawn coins, the user's goals, fights) or to a decision changes them.
 They are meant to change only with a deliberate change of the worlds' semantics.
 
+The digests were taken under SPEC v1's semantics, so each case plays under SPEC v1's
+readings (:func:`rhtn.worlds.readings.v1_settings`): that the new code replays the old
+histories exactly under them also shows that the readings' parameters, at v1's values,
+change nothing else.
+
 The cases are chosen to reach every path of hazard placement: a crowded map where random
 tries fail and every valid corner is enumerated, many agents (more protected cells than
 a hazard covers, so placement looks cells up instead of scanning agents), MONSTER's dead
@@ -22,6 +27,7 @@ from typing import Any
 import pytest
 
 from rhtn.worlds.episode import Episode
+from rhtn.worlds.readings import v1_settings
 from rhtn.worlds.simulator import GridWorld
 
 CASES: dict[str, tuple[str, tuple[str, ...], float, range, dict[str, Any], str]] = {
@@ -66,7 +72,9 @@ def history_digest(
 
     for agent in agents:
         for seed in seeds:
-            result = Episode(world, agent, p, seed, **settings).run(on_tick=on_tick)
+            result = Episode(world, agent, p, seed, **v1_settings(world), **settings).run(
+                on_tick=on_tick
+            )
             digest.update(json.dumps(result, sort_keys=True).encode())
     return digest.hexdigest()
 

@@ -38,6 +38,7 @@ from rhtn.worlds.goals import goal_name
 from rhtn.worlds.grid import Board, Cell, GridState, manhattan
 from rhtn.worlds.navigation import STOPS, step_options
 from rhtn.worlds.planning import UNREACHABLE, compound_rest, descend, plan_around, safe_distances
+from rhtn.worlds.readings import LARGER
 
 DEFAULT_PATIENCE = 20
 """Ticks of waiting per goal: 1/p at the paper's smallest nonzero p (0.05)."""
@@ -102,12 +103,13 @@ def wait_beside(
     p: float = 0.0,
     hazard: str = "hazard",
     before: Callable[[Discrepancy, GridState], Abandon | None] | None = None,
+    order: str = LARGER,
 ) -> Repair | Abandon:
     """The patient repair (see the module docstring).
 
     ``p`` is the world's respawn probability, ``hazard`` the name of its hazards, and
     ``before`` the world's own check that may abandon first (the Coward's), used only
-    when the agent does not wait.
+    when the agent does not wait; ``order`` is the world's step order (SPEC 5).
     """
     agent = discrepancy.agent
     goal = state.goals[agent]
@@ -118,7 +120,8 @@ def wait_beside(
     cover = board.hazard_of(target)
     if cover is None or p <= 0.0:
         verdict = before(discrepancy, state) if before is not None else None
-        return verdict or plan_around(domain, discrepancy, state, tasks, hazard=hazard)
+        return verdict or plan_around(domain, discrepancy, state, tasks, hazard=hazard,
+                                      order=order)
     name = goal_name(goal)
     covered = f"{name} is inside {hazard} {cover}"
     left = ticks_left(tasks, agent, patience)

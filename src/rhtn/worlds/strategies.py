@@ -70,12 +70,13 @@ def repair_procedure(
     and ``memory`` are SPEC 5's readings of the greedy repair and the world's memory.
     """
     kind = strategy.repair
+    order = (readings or NavigationReadings()).step_order
     if kind == "wait":
         patience = strategy.patience
 
         def patient(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
             return wait_beside(domain, discrepancy, state, tasks, patience=patience, p=p,
-                               hazard=hazard, before=before)
+                               hazard=hazard, before=before, order=order)
 
         return patient
 
@@ -85,7 +86,6 @@ def repair_procedure(
             if verdict is not None:
                 return verdict
         if kind == "plan":
-            order = readings.step_order if readings is not None else NavigationReadings().step_order
             return plan_around(domain, discrepancy, state, tasks, hazard=hazard, order=order)
         return steer_around(domain, discrepancy, state, tasks, lookahead=strategy.lookahead,
                             readings=readings, memory=memory)
