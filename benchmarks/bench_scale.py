@@ -8,7 +8,8 @@ O-RESCHU episodes with Adaptive agents at p = 0.1 (the paper's other settings: e
 (with as many destinations as agents, at least the paper's 7). For each corner it gives,
 from the CPU time of whole episodes (``time.process_time``):
 
-- us per decision: the agents' ``decide`` calls alone (``run_episode(..., timed=True)``);
+- us per decision: the agents' ``decide`` calls alone, wall-clock time as
+  ``run_episode(..., timed=True)`` measures it (so it grows with the machine's load);
 - us per agent-decision: the whole episode's CPU over its decisions;
 - us per unit of work: the whole episode's CPU over its decisions plus its zone
   respawns (a zone that moved at the end of a tick), the figure that should not depend
@@ -170,7 +171,7 @@ def main() -> None:
     print(f"O-RESCHU, Adaptive, p = {P}; {os.cpu_count()} CPUs; best of {args.repeat}; "
           f"load {os.getloadavg()[0]:.2f}; Python {sys.version.split()[0]}")  # fmt: skip
     print()
-    print("| corner | decisions | respawns | us / decision | us / agent-decision "
+    print("| corner | decisions | respawns | us / decision (wall) | us / agent-decision "
           "| us / unit of work |")  # fmt: skip
     print("| --- | ---: | ---: | ---: | ---: | ---: |")
     for corner, cost in best.items():

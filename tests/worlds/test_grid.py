@@ -9,9 +9,11 @@ import pytest
 
 from rhtn.errors import ConfigError
 from rhtn.worlds.grid import (
+    PATCH_LIMIT,
     Board,
     GridState,
     HazardId,
+    Patched,
     lay_out,
     manhattan,
     neighbour,
@@ -172,3 +174,37 @@ def test_a_respawn_draws_the_same_place_with_the_index_as_with_a_scan():
         return list(board.hazards)
 
     assert places(occupied) == places(tuple)
+
+
+def test_states_of_many_agents_share_their_cells_and_still_equal_copies():
+    board = _board(width=40, height=40)
+    cells = tuple((x, 0) for x in range(40))
+    state = GridState(board, cells, (None,) * 40)
+    moved = state
+    expected = list(cells)
+    for step in range(100):  # more changes than a patch holds: it folds into a new base
+        agent = (step * 7) % 40
+        moved = moved.moved(agent, (agent, step % 40))
+        expected[agent] = (agent, step % 40)
+    assert isinstance(moved.cells, Patched) and len(moved.cells.patch) <= PATCH_LIMIT
+    assert moved.cells[39] == expected[39] and moved.cells[-1] == expected[-1]
+    assert list(moved.cells) == expected and moved.cells.count(expected[0]) == 1
+    flat = GridState(board, tuple(expected), (None,) * 40)
+    assert moved == flat and flat == moved and hash(moved) == hash(flat)
+    assert state.cells == cells  # the state moved from is unchanged
+
+
+def test_a_few_agents_keep_plain_tuples():
+    board = _board()
+    state = GridState(board, ((0, 0), (1, 1)), (None, None)).moved(1, (2, 2))
+    assert type(state.cells) is tuple and state.cells == ((0, 0), (2, 2))
+
+
+def test_untouched_rows_share_one_empty_row_and_a_put_copies_its_own():
+    board = _board(width=8, height=8, hazards=1)
+    board.put(0, 3, 3)
+    assert board.hazard_at[0] is board.hazard_at[7]
+    assert board.hazard_at[3] is not board.hazard_at[0] and board.hazard_at[0] == [None] * 8
+    board.put(0, 0, 0)
+    assert board.hazard_of((0, 1)) == 0 and board.hazard_of((3, 3)) is None
+    assert board.hazard_at[7] == [None] * 8

@@ -67,7 +67,7 @@ def history_digest(
     digest = hashlib.sha256()
 
     def on_tick(sim: GridWorld) -> None:
-        snapshot = [sim.tick, sim.state.cells, sim.state.goals, sim.status, sim.board.hazards]
+        snapshot = [sim.tick, list(sim.state.cells), sim.state.goals, sim.status, sim.board.hazards]
         digest.update(json.dumps(snapshot).encode())
 
     for agent in agents:

@@ -19,8 +19,9 @@ uniform for any grid a screen can show.
 from __future__ import annotations
 
 import random
-from collections.abc import Collection, Iterable, Mapping, Sequence
+from collections.abc import Collection, Iterable, Iterator, Mapping, Sequence
 from types import MappingProxyType
+from typing import Any
 
 from rhtn.errors import ConfigError
 from rhtn.worlds.readings import LARGER, vertical_first
@@ -140,6 +141,7 @@ class Board:
     """
 
     __slots__ = (
+        "_empty",
         "_square",
         "gap",
         "goal_at",
@@ -177,7 +179,11 @@ class Board:
         self._square = tuple((dx, dy) for dy in range(size) for dx in range(size))
         self.ids = tuple(HazardId(k) for k in range(hazards))
         self.hazards: list[Cell | None] = [None] * hazards
-        self.hazard_at: list[list[HazardId | None]] = [[None] * width for _ in range(height)]
+        # Every row no hazard has touched is one shared empty row, copied on the first
+        # put into it: a 500 x 500 map then costs a few rows, not 250,000 cells, to set up
+        # (and the garbage collector has that much less to walk). Only put writes rows.
+        self._empty: list[HazardId | None] = [None] * width
+        self.hazard_at: list[list[HazardId | None]] = [self._empty] * height
 
     def __repr__(self) -> str:
         placed = sum(h is not None for h in self.hazards)
@@ -235,7 +241,12 @@ class Board:
         self.lift(k)
         hid = self.ids[k]
         s = self.size
-        for row in self.hazard_at[y:y + s]:
+        rows = self.hazard_at
+        empty = self._empty
+        for r in range(y, y + s):
+            row = rows[r]
+            if row is empty:
+                row = rows[r] = empty.copy()
             row[x:x + s] = [hid] * s
         self.hazards[k] = (x, y)
 
@@ -294,32 +305,120 @@ class Board:
         return place is not None
 
 
+SHARE_ABOVE = 32
+"""Agents beyond which a moved state shares its cells with the state it came from.
+
+Up to this many, :meth:`GridState.moved` copies the cells into a new tuple (a short C
+copy, and C-speed indexing after it); beyond, it returns :class:`Patched` cells, so a
+projected state or an executed move costs the same with 1,000 agents as with 50.
+"""
+
+PATCH_LIMIT = 32
+"""Entries a :class:`Patched` sequence holds before a further change copies it flat."""
+
+
+class Patched(Sequence[Cell]):
+    """A tuple of cells with a few entries replaced, sharing the rest with the original.
+
+    ``Patched(base, {i: cell})[i]`` is ``cell``, any other index reads ``base``. It compares
+    and hashes as the tuple it stands for, so states built on it equal those built on
+    copies. Patching a patched sequence copies its (at most :data:`PATCH_LIMIT`) entries,
+    then folds them into a new base, so a change costs O(:data:`PATCH_LIMIT`) and an
+    index O(1), however long the sequence.
+
+    >>> cells = Patched((( 0, 0), (1, 1), (2, 2)), {1: (5, 5)})
+    >>> cells[1], cells[-1], list(cells), cells == ((0, 0), (5, 5), (2, 2))
+    ((5, 5), (2, 2), [(0, 0), (5, 5), (2, 2)], True)
+    """
+
+    __slots__ = ("base", "patch")
+
+    def __init__(self, base: tuple[Cell, ...], patch: dict[int, Cell]) -> None:
+        self.base = base
+        self.patch = patch
+
+    def replaced(self, index: int, cell: Cell) -> Patched:
+        """This sequence with entry ``index`` (0 to len - 1) set to ``cell``."""
+        patch = self.patch
+        if len(patch) < PATCH_LIMIT or index in patch:
+            return Patched(self.base, {**patch, index: cell})
+        flat = list(self.base)
+        for i, c in patch.items():
+            flat[i] = c
+        return Patched(tuple(flat), {index: cell})
+
+    def __getitem__(self, index: Any) -> Any:
+        if type(index) is int:
+            if index < 0:
+                index += len(self.base)
+            cell = self.patch.get(index)
+            return self.base[index] if cell is None else cell
+        return tuple(self)[index]
+
+    def __len__(self) -> int:
+        return len(self.base)
+
+    def __iter__(self) -> Iterator[Cell]:
+        patch = self.patch
+        for i, cell in enumerate(self.base):
+            yield patch.get(i, cell)
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Patched | tuple):
+            return tuple(self) == tuple(other)
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(tuple(self))
+
+    def __repr__(self) -> str:
+        return repr(tuple(self))
+
+
+def replaced(cells: Sequence[Cell], index: int, cell: Cell) -> Sequence[Cell]:
+    """``cells`` with entry ``index`` set to ``cell``: a new tuple, or shared beyond
+    :data:`SHARE_ABOVE` entries (see :class:`Patched`)."""
+    if type(cells) is Patched:
+        return cells.replaced(index, cell)
+    if len(cells) <= SHARE_ABOVE:
+        copy = list(cells)
+        copy[index] = cell
+        return tuple(copy)
+    return Patched(tuple(cells), {index: cell})
+
+
 class GridState:
     """The planning state of one decision: agents' cells and goals, and the board by reference.
 
     Attributes:
         board: the :class:`Board` (shared, never copied).
-        cells: each agent's cell, by agent id.
+        cells: each agent's cell, by agent id: a tuple, or beyond :data:`SHARE_ABOVE`
+            agents a :class:`Patched` sequence that shares most cells with the state it
+            was moved from (index it, iterate it, compare it; do not mutate it).
         goals: each agent's goal index (into ``board.goal_cells``), or None.
 
-    Actions return a new state through :meth:`moved`, which copies only ``cells``. A state
-    reads the board's current hazards: it is meant for the decision it was made for.
+    Actions return a new state through :meth:`moved`, which changes only one agent's
+    cell. A state reads the board's current hazards: it is meant for the decision it was
+    made for.
     """
 
     __slots__ = ("board", "cells", "goals")
 
     def __init__(
-        self, board: Board, cells: tuple[Cell, ...], goals: tuple[int | None, ...]
+        self, board: Board, cells: Sequence[Cell], goals: tuple[int | None, ...]
     ) -> None:
         self.board = board
         self.cells = cells
         self.goals = goals
 
     def moved(self, agent: int, cell: Cell) -> GridState:
-        """This state with ``agent`` on ``cell``."""
-        cells = list(self.cells)
-        cells[agent] = cell
-        return GridState(self.board, tuple(cells), self.goals)
+        """This state with ``agent`` on ``cell`` (O(1) in the number of agents)."""
+        cells = self.cells
+        if type(cells) is tuple and len(cells) <= SHARE_ABOVE:  # the common case, inline
+            copy = list(cells)
+            copy[agent] = cell
+            return GridState(self.board, tuple(copy), self.goals)
+        return GridState(self.board, replaced(cells, agent, cell), self.goals)
 
     def goal_cell(self, agent: int) -> Cell | None:
         """The cell ``agent`` is heading for, or None when it has no goal."""
@@ -335,10 +434,10 @@ class GridState:
         )
 
     def __hash__(self) -> int:
-        return hash((id(self.board), self.cells, self.goals))
+        return hash((id(self.board), tuple(self.cells), self.goals))
 
     def __repr__(self) -> str:
-        return f"GridState(cells={self.cells}, goals={self.goals})"
+        return f"GridState(cells={tuple(self.cells)}, goals={self.goals})"
 
 
 def lay_out(
