@@ -2,6 +2,8 @@
 
 import csv
 
+import pytest
+
 from rhtn.cli import main
 from rhtn.lab.claims import CLAIMS
 
@@ -39,3 +41,44 @@ def test_report_refuses_a_foreign_database(tmp_path, capsys):
     assert main(["report", str(tmp_path)]) == 2
     assert "SQLite database of another kind" in capsys.readouterr().err
     assert not (tmp_path / "REPORT.md").exists()
+
+
+def _small_results(tmp_path):
+    sweep = ["sweep", "--world", "oreschu", "--p", "0", "--episodes", "2", "--agents", "adaptive"]
+    assert main([*sweep, "--out", str(tmp_path), "--backend", "serial"]) == 0
+
+
+def _snapshot(directory):
+    return {p: p.read_bytes() if p.is_file() else None for p in directory.rglob("*")}
+
+
+@pytest.mark.parametrize("blocker", ["REPORT.md", "summary.csv", "figures/oreschu_goals.png"])
+def test_a_folder_in_place_of_an_output_is_refused_before_anything_is_written(
+    tmp_path, capsys, blocker
+):
+    _small_results(tmp_path)
+    (tmp_path / blocker).mkdir(parents=True)
+    before = _snapshot(tmp_path)
+    assert main(["report", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{blocker}: it is a folder" in err
+    assert _snapshot(tmp_path) == before
+
+
+def test_a_report_over_an_earlier_one_keeps_it_when_an_output_is_blocked(tmp_path, capsys):
+    _small_results(tmp_path)
+    assert main(["report", str(tmp_path)]) == 0
+    (tmp_path / "figures" / "oreschu_penalty.png").unlink()
+    (tmp_path / "figures" / "oreschu_penalty.png").mkdir()
+    before = _snapshot(tmp_path)
+    assert main(["report", str(tmp_path)]) == 2
+    assert _snapshot(tmp_path) == before  # summary.csv and REPORT.md were not rewritten
+
+
+def test_a_file_in_place_of_the_figures_folder_is_refused(tmp_path, capsys):
+    _small_results(tmp_path)
+    (tmp_path / "figures").write_text("not a folder")
+    for command in ("report", "plot"):
+        assert main([command, str(tmp_path)]) == 2
+        assert "figures: it is a file, not a folder" in capsys.readouterr().err
+    assert not (tmp_path / "REPORT.md").exists() and not (tmp_path / "summary.csv").exists()

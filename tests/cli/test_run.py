@@ -116,3 +116,12 @@ def test_bad_options_beyond_the_paper_exit_2_with_one_line(argv, message, capsys
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err
+
+
+def test_the_trace_and_the_replay_page_in_one_file_are_refused(tmp_path, capsys):
+    from rhtn.cli import main
+
+    same = tmp_path / "same.out"
+    assert main(["run", "oreschu", "--trace", str(same), "--replay", str(same)]) == 2
+    assert "--trace and --replay name the same file" in capsys.readouterr().err
+    assert not same.exists()

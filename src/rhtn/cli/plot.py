@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from rhtn.errors import RhtnError
+
 HELP = "Draw the paper's figures of DIR/results.sqlite into DIR/figures/*.png."
 
 
@@ -13,9 +15,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    """Draw the figures and print their paths; returns 0."""
+    """Check the figure paths, draw the figures and print their paths; returns 0."""
+    from rhtn.cli.report import figure_outputs
+    from rhtn.lab.outputs import check_outputs
     from rhtn.lab.report import draw_figures
 
-    for path in draw_figures(args.dir):
+    check_outputs(*figure_outputs(args.dir))
+    try:
+        paths = draw_figures(args.dir)
+    except OSError as err:
+        raise RhtnError(f"cannot draw the figures of {args.dir}: {err}") from None
+    for path in paths:
         print(path)
     return 0

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
+
+from rhtn.errors import RhtnError
 
 HELP = "Write DIR/REPORT.md and DIR/summary.csv (and the figures) from DIR/results.sqlite."
 
@@ -27,9 +30,48 @@ def describe_report(files: object) -> str:
     )
 
 
-def main(args: argparse.Namespace) -> int:
-    """Write the report and print what it wrote; returns 0."""
-    from rhtn.lab.report import write_report
+def figure_outputs(
+    directory: str | Path, *, extended: bool = False
+) -> tuple[list[Path], list[Path]]:
+    """The figure files and folders a report (or ``rhtn plot``) of ``directory`` may write.
 
-    print(describe_report(write_report(args.dir)))
+    Read from the worlds the results file holds and the figure names of
+    :mod:`rhtn.lab.figures`; with ``extended``, also those of each arm beyond the paper.
+
+    Raises:
+        ResultsFileError: no usable results file in ``directory``.
+    """
+    from rhtn.lab.figures import FIGURES_DIR, figure_name
+    from rhtn.lab.measures import measures_of
+    from rhtn.lab.store import ResultsStore
+
+    with ResultsStore.open(directory) as store:
+        worlds = list(store.world_configs())
+    figures = Path(directory) / FIGURES_DIR
+    folders = [figures]
+    if extended:
+        from rhtn.lab.extended import ARMS, EXTENDED_DIR
+        from rhtn.lab.grid import PAPER_WORLDS
+
+        folders += [figures / f"{EXTENDED_DIR}-{arm.label}" for arm in ARMS]
+        worlds = list(dict.fromkeys([*worlds, *PAPER_WORLDS]))  # the arms sweep these
+    files = [folder / figure_name(w, m) for folder in folders for w in worlds
+             for m in measures_of(w)]
+    return files, folders
+
+
+def main(args: argparse.Namespace) -> int:
+    """Check every output path, then write the report and print what it wrote; returns 0."""
+    from rhtn.lab.outputs import check_outputs
+    from rhtn.lab.report import REPORT_FILE, SUMMARY_FILE, write_report
+
+    directory = Path(args.dir)
+    figures, folders = figure_outputs(directory, extended=True)
+    # All of them first: a report must not rewrite summary.csv and then fail on REPORT.md.
+    check_outputs([directory / REPORT_FILE, directory / SUMMARY_FILE, *figures], folders)
+    try:
+        files = write_report(directory)
+    except OSError as err:
+        raise RhtnError(f"cannot write the report in {directory}: {err}") from None
+    print(describe_report(files))
     return 0

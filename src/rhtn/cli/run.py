@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 from typing import Any
 
 from rhtn.cli.options import add_beyond_paper_options
@@ -58,6 +59,8 @@ def main(args: argparse.Namespace) -> int:
     from rhtn.worlds.config import settings_from_text
     from rhtn.worlds.episode import Episode
 
+    if args.trace and args.replay and Path(args.trace).resolve() == Path(args.replay).resolve():
+        raise ConfigError(f"--trace and --replay name the same file {args.trace}")
     settings = settings_from_text(args.world, args.set)
     if "p" in settings:
         raise ConfigError("--set p=...: give the respawn probability with --p")
