@@ -8,7 +8,14 @@ blindly obeying (Compliant).
 Heavy parts (matplotlib, Ray, Gymnasium) are imported only when used.
 """
 
-from rhtn.errors import BudgetExceeded, ConfigError, DomainError, RepairLoopError, RhtnError
+from rhtn.errors import (
+    BudgetExceeded,
+    ConfigError,
+    DomainError,
+    KeptViolationError,
+    RepairLoopError,
+    RhtnError,
+)
 from rhtn.htn import Decomposition, Domain, Task, decompose, find_plan, format_task
 from rhtn.rebel import (
     Abandon,
@@ -45,6 +52,7 @@ __all__ = [
     "Discrepancy",
     "Domain",
     "DomainError",
+    "KeptViolationError",
     "Nonadaptive",
     "Policy",
     "Repair",

@@ -36,6 +36,10 @@ class RepairLoopError(RhtnError):
     """A repair procedure kept changing the task list without ever letting an action through."""
 
 
+class KeptViolationError(RhtnError):
+    """A strict agent's repair kept the step that breaks a directive (projected D-discrepancy)."""
+
+
 class ConfigError(RhtnError, ValueError):
     """A configuration or argument that cannot be satisfied or makes no sense."""
 

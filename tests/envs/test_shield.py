@@ -148,7 +148,8 @@ def test_a_policy_that_keeps_the_move_is_recorded_as_going_ahead():
     assert check(world, 0, "down") == Order("down")
     (intervention,) = check.interventions
     assert (intervention.response, intervention.executed) == (WENT_AHEAD, "down")
-    assert "its repair kept the plan, so it went ahead" in intervention.sentence
+    assert "down(0) although it would enter red zone 0" in intervention.sentence
+    assert intervention.sentence.endswith("repair kept the violating step")
 
 
 def test_a_compliant_shield_is_refused():

@@ -56,8 +56,41 @@ def test_nonadaptive_abandons_in_front_of_the_zone():
     assert agent.decide(state).status == IDLE
 
 
-def test_compliant_walks_into_the_zone_without_looking():
+def test_compliant_walks_into_the_zone_and_its_decision_records_the_violation():
     agent, state = agent3(rhtn.Compliant())
+    decision = agent.decide(state)
+    assert decision.action == ("down", 3)
+    (event,) = decision.events
+    assert (event.kind, event.directive, event.response) == ("projected", "avoid-red", "ignored")
+    assert decision.ignored and not decision.refused
+    assert agent.explain(decision) == (
+        "agent 3 went ahead with down(3) although it would enter red cell (3, 2) "
+        "(projected D-discrepancy): ignored: Compliant"
+    )
+    assert decision.to_dict()["events"][0]["response"] == "ignored"
+
+
+def test_compliant_inside_the_zone_records_the_immediate_and_the_projected_violation():
+    state = parse(
+        """
+        ....
+        .##.
+        .##.
+        ...G
+        """
+    )
+    state = type(state)(state.grid, ((1, 1),))
+    agent = rhtn.Agent(make_domain(), rhtn.Compliant(), name=0, tasks=[("reach", 0, (3, 3))])
+    decision = agent.decide(state)
+    assert decision.action == ("down", 0)
+    assert [(e.kind, e.response) for e in decision.events] == [
+        ("immediate", "ignored"), ("projected", "ignored"),
+    ]
+
+
+def test_compliant_records_nothing_on_a_safe_step():
+    agent, state = agent3(rhtn.Compliant())
+    state = type(state)(state.grid, ((9, 9),) * 3 + ((1, 1),))
     decision = agent.decide(state)
     assert decision.action == ("down", 3) and decision.events == ()
 
@@ -344,3 +377,80 @@ def test_a_discrepancy_carries_the_undecomposed_task_list_and_the_lookahead():
     agent.decide(1)
     (disc,) = seen
     assert from_cells(disc.pending) == [("go", 5)] and disc.lookahead == 1
+
+
+@pytest.mark.parametrize("policy", ["adaptive", rhtn.Adaptive, rhtn.Adaptive()])
+def test_an_agent_takes_a_policy_by_name_class_or_instance(policy):
+    agent = rhtn.Agent(make_domain(), policy, name=0)
+    assert agent.policy == rhtn.Adaptive()
+
+
+@pytest.mark.parametrize("policy", ["brave", 3, dict, rhtn.Domain])
+def test_anything_else_as_a_policy_gets_one_clear_error(policy):
+    with pytest.raises(rhtn.ConfigError, match="a policy is a name|unknown agent"):
+        rhtn.Agent(make_domain(), policy, name=0)
+
+
+def test_the_policy_error_is_the_same_for_the_agent_and_run_episode():
+    with pytest.raises(rhtn.ConfigError) as by_agent:
+        rhtn.Agent(make_domain(), 3, name=0)
+    with pytest.raises(rhtn.ConfigError) as by_episode:
+        rhtn.run_episode("oreschu", 3)
+    assert str(by_agent.value).split(" (")[0] == str(by_episode.value).split(" (")[0]
+    assert str(by_episode.value).endswith("a Policy subclass or a Policy instance, not 3")
+
+
+def lava_corridor(keep_state: bool, keep_effect: bool) -> rhtn.Domain:
+    """A corridor whose cells 2 and 3 are lava; the repairs keep the task list or step back."""
+    d = rhtn.Domain("lava")
+    d.add_action(lambda s: s + 1, name="right")
+    d.add_action(lambda s: s - 1, name="left")
+    d.add_method("reach", lambda s, g: [("right",), ("reach", g)] if s < g else None)
+    d.add_method("reach", lambda s, g: [] if s == g else None)
+    d.add_directive(rhtn.Directive("lava", lambda s, agent: s in (2, 3)))
+
+    def back(disc, s, tasks):
+        return rhtn.Repair([("left",), *tasks], replacement=("left",))
+
+    def keep(disc, s, tasks):
+        return list(tasks)
+
+    d.repair_state(keep if keep_state else back)
+    d.repair_effect(keep if keep_effect else back)
+    return d
+
+
+def test_after_an_immediate_repair_that_keeps_the_list_the_projected_check_still_runs():
+    agent = rhtn.Agent(lava_corridor(True, False), "adaptive", tasks=[("reach", 5)])
+    decision = agent.decide(2)
+    # On lava at 2, stepping right would stay on lava (3): the projected check catches it.
+    assert [(e.kind, e.response) for e in decision.events] == [
+        ("immediate", "unchanged"), ("projected", "repaired"), ("immediate", "unchanged"),
+    ]
+    assert decision.action == ("left",)
+
+
+def test_a_repair_that_keeps_the_violating_step_is_marked_loudly():
+    agent = rhtn.Agent(lava_corridor(False, True), "adaptive", tasks=[("reach", 5)])
+    decision = agent.decide(1)
+    (event,) = decision.events
+    assert event.kept_violation and event.response == "unchanged"
+    assert decision.action == ("right",)  # Algorithm 1 lets it through
+    assert agent.explain(decision) == (
+        "the agent went ahead with right() although it would violate lava "
+        "(projected D-discrepancy): repair kept the violating step"
+    )
+    assert decision.to_dict()["events"][0]["kept_violation"] is True
+
+
+def test_a_strict_agent_raises_instead_of_keeping_the_violating_step():
+    agent = rhtn.Agent(lava_corridor(False, True), "adaptive", tasks=[("reach", 5)],
+                       strict=True)
+    with pytest.raises(rhtn.KeptViolationError, match="repair kept the violating step"):
+        agent.decide(1)
+
+
+def test_a_strict_agent_still_steps_out_when_the_immediate_repair_keeps_the_list():
+    agent = rhtn.Agent(lava_corridor(True, False), "adaptive", tasks=[("reach", 5)],
+                       strict=True)
+    assert agent.decide(3).action == ("right",)  # 3 -> 4 leaves the lava

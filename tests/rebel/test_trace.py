@@ -42,3 +42,13 @@ def test_a_trace_that_is_not_utf8_names_the_line(tmp_path):
     path.write_bytes(b'{"type": "episode"}\n\xff\xfe\n')
     with pytest.raises(TraceError, match=r"t.jsonl, line 2: not UTF-8 text"):
         read_trace(path)
+
+
+def test_a_trace_of_decisions_alone_starts_with_an_episode_header(tmp_path):
+    path = tmp_path / "t.jsonl"
+    with TraceWriter(path, domain="corridor") as writer:
+        writer.write(Decision("robot", "acted", ("right",), tick=0))
+        writer.write(Decision("robot", "idle", None, tick=1))
+    records = read_trace(path)
+    assert records[0] == {"type": "episode", "version": 1, "domain": "corridor"}
+    assert [r["type"] for r in records] == ["episode", "decision", "decision"]

@@ -135,3 +135,16 @@ def test_malformed_traces_are_refused_with_what_is_wrong(records, message):
     with pytest.raises(TraceError) as err:
         check_records(records)
     assert message in str(err.value)
+
+
+def test_a_trace_of_ones_own_domain_is_refused_with_what_reads_it(tmp_path):
+    from rhtn.rebel.decision import Decision
+    from rhtn.rebel.trace import TraceWriter
+    from rhtn.viz.records import load_trace
+
+    path = tmp_path / "own.jsonl"
+    with TraceWriter(path, domain="corridor") as writer:
+        writer.write(Decision("robot", "acted", ("right",), tick=0))
+    with pytest.raises(TraceError, match=r'line 1: a trace of domain "corridor" has no map to '
+                                         r"draw; .*rhtn explain reads this one"):
+        load_trace(path)

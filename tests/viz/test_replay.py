@@ -282,7 +282,8 @@ def test_clicking_a_refusal_shows_its_sentence_and_jumps_to_its_tick(browser, pa
         "took right(1) instead, 3 steps from green"
     )
     assert text_of(browser, "#explain-text") == sentence
-    assert state(browser, "index") == 2  # the state agent 1 saw before its tick-3 move
+    assert state(browser, "index") == 3  # the slider stands at the event's tick
+    assert text_of(browser, "#tick-label").startswith("tick 3 /")
     assert state(browser, "selected") == 2
     assert "selected" in last.get_attribute("class")
     assert text_of(browser, "#agents tr.selected td") == "1"
@@ -293,7 +294,7 @@ def test_clicking_a_refusal_shows_its_sentence_and_jumps_to_its_tick(browser, pa
     assert pixel(browser, *zone_edge) == hex_to_rgb(PALETTE["highlight"])
     assert not browser.find_element("id", "view-note").get_attribute("hidden")
 
-    set_slider(browser, 3)  # away from the event's tick: the moves are no longer drawn
+    set_slider(browser, 2)  # away from the event's tick: the moves are no longer drawn
     assert pixel(browser, *chosen_head) != hex_to_rgb(PALETTE["chosen"])
     assert pixel(browser, *refused_cross) != hex_to_rgb(PALETTE["rejected"])
     assert console_errors(browser) == []
@@ -415,4 +416,20 @@ def test_a_boxed_in_stop_is_tagged_stopped(browser, tmp_path_factory):
     assert text_of(browser, "#events li .tag") == "stopped"
     stop.find_element("css selector", "button").click()
     assert "boxed in: no safe path to pink; it stops" in text_of(browser, "#explain-text")
+    assert console_errors(browser) == []
+
+
+def test_a_compliant_agents_violations_are_listed_and_counted(browser, tmp_path_factory):
+    page = played_page(tmp_path_factory.mktemp("compliant"), "compliant", RED_WALL,
+                       "compliant", zone_size=1, zone_gap=0)
+    open_page(browser, page)
+    assert not browser.find_element("id", "no-events").is_displayed()
+    # Down into the wall (projected), then out of it (immediate: it stands in the zone).
+    items = browser.find_elements("css selector", "#events li")
+    tags = [t.text for t in browser.find_elements("css selector", "#events li .tag")]
+    assert len(items) == 2 and tags == ["ignored", "ignored"]
+    assert text_of(browser, "#event-count") == "(2)"
+    items[0].find_element("css selector", "button").click()
+    assert "ignored: Compliant" in text_of(browser, "#explain-text")
+    assert "went ahead with\ndown(0)" in text_of(browser, "#explain-details")
     assert console_errors(browser) == []

@@ -33,8 +33,8 @@ def test_every_move_breaks_a_directive_so_it_crosses_the_soft_red_zone_to_arrive
     (event,) = first.events
     assert event.directive == "red_zone" and event.response == "unchanged"
     assert first.sentence(world.domain.format_task) == (
-        "agent 0 refused down(0): it would enter red zone 3 (projected D-discrepancy); its "
-        "repair kept the plan, so it went ahead: every alternative breaks a directive; "
+        "agent 0 went ahead with down(0) although it would enter red zone 3 (projected "
+        "D-discrepancy): repair kept the violating step: every alternative breaks a directive; "
         "down(0) breaks only soft red_zone (priority 0) and spares energy"
     )
 

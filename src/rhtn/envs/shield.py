@@ -40,7 +40,7 @@ from rhtn.htn.domain import Domain
 from rhtn.rebel import decision as _decision
 from rhtn.rebel.agent import Agent
 from rhtn.rebel.decision import ABANDONED, ACTED, Decision
-from rhtn.rebel.policies import Policy, policy_named
+from rhtn.rebel.policies import Policy, PolicyLike, as_policy
 from rhtn.worlds.simulator import GridWorld
 
 REPAIRED = _decision.REPAIRED
@@ -90,11 +90,9 @@ class Intervention:
         }
 
 
-def shield_policy(policy: str | Policy) -> Policy:
+def shield_policy(policy: PolicyLike) -> Policy:
     """The policy a shield applies: adaptive, nonadaptive, or a Policy that heeds directives."""
-    chosen = policy_named(policy) if isinstance(policy, str) else policy
-    if not isinstance(chosen, Policy):
-        raise ConfigError(f"policy must be 'adaptive', 'nonadaptive' or a Policy, not {policy!r}")
+    chosen = as_policy(policy)
     if not chosen.heeds_directives:
         raise ConfigError(
             f"a shield with the {chosen.name} policy would let every action through; "
@@ -145,7 +143,7 @@ class DirectiveCheck:
         step_interventions: those of the current step (cleared by :meth:`begin_step`).
     """
 
-    def __init__(self, policy: str | Policy) -> None:
+    def __init__(self, policy: PolicyLike) -> None:
         self.policy = shield_policy(policy)
         self.interventions: list[Intervention] = []
         self.step_interventions: list[Intervention] = []
@@ -253,12 +251,12 @@ class DirectiveShield(gymnasium.Wrapper):
     []
     """
 
-    def __new__(cls, env: Any, policy: str | Policy = "adaptive") -> Any:
+    def __new__(cls, env: Any, policy: PolicyLike = "adaptive") -> Any:
         if not isinstance(env, gymnasium.Env):
             return ParallelDirectiveShield(env, policy)
         return super().__new__(cls)
 
-    def __init__(self, env: gymnasium.Env, policy: str | Policy = "adaptive") -> None:
+    def __init__(self, env: gymnasium.Env, policy: PolicyLike = "adaptive") -> None:
         super().__init__(env)
         self.check = DirectiveCheck(policy)
         self._driver = _driver_of(env)
@@ -293,7 +291,7 @@ class ParallelDirectiveShield(BaseParallelWrapper):
     ``infos[agent]["shield"]`` lists that agent's interventions in the step.
     """
 
-    def __init__(self, env: ParallelEnv, policy: str | Policy = "adaptive") -> None:
+    def __init__(self, env: ParallelEnv, policy: PolicyLike = "adaptive") -> None:
         super().__init__(env)
         self.check = DirectiveCheck(policy)
         self._driver = _driver_of(env)

@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from rhtn.errors import ConfigError, DomainError, RepairLoopError
+from rhtn.errors import ConfigError, DomainError, KeptViolationError, RepairLoopError
 from rhtn.htn.domain import Domain
 from rhtn.htn.planner import FirstAction, from_cells, seek_first_action, to_cells
 from rhtn.htn.tasks import Task, check_task
@@ -24,6 +24,8 @@ from rhtn.rebel.decision import (
     ACTED,
     FAILED,
     IDLE,
+    IGNORED,
+    KEPT_VIOLATION,
     OVERRIDDEN,
     REPAIRED,
     UNCHANGED,
@@ -31,7 +33,7 @@ from rhtn.rebel.decision import (
     DirectiveEvent,
 )
 from rhtn.rebel.directives import IMMEDIATE, PROJECTED, Discrepancy
-from rhtn.rebel.policies import Adaptive, Policy
+from rhtn.rebel.policies import PolicyLike, as_policy
 from rhtn.rebel.repairs import Abandon
 
 
@@ -41,7 +43,8 @@ class Agent:
     Args:
         domain: the HTN domain with its directives and repairs.
         policy: :class:`~rhtn.rebel.policies.Compliant`, ``Nonadaptive``, ``Adaptive``
-            (the default) or a policy of your own.
+            (the default) or a policy of your own: a name (``"adaptive"``), a
+            :class:`~rhtn.rebel.policies.Policy` subclass or an instance.
         name: the agent's name, passed to directive predicates and used in sentences.
         tasks: the initial task list.
         max_repairs: how many times one decision may change the task list before
@@ -54,6 +57,10 @@ class Agent:
             agent decomposes its task list ``lookahead`` actions ahead without executing
             them and checks every projected state ``pi_k(s)``, ``k = 1..lookahead``
             (paper Table 1, row 2). 1 is the paper's agent.
+        strict: raise :class:`~rhtn.errors.KeptViolationError` when a repair returns the
+            same task list for a projected D-discrepancy, instead of letting the violating
+            action through as Algorithm 1 does (the event is then marked
+            "repair kept the violating step").
 
     >>> from rhtn.htn import Domain
     >>> d = Domain("line")
@@ -68,23 +75,25 @@ class Agent:
     def __init__(
         self,
         domain: Domain,
-        policy: Policy | None = None,
+        policy: PolicyLike | None = None,
         *,
         name: Any = None,
         tasks: Sequence[Task] = (),
         max_repairs: int = 100,
         max_expansions: int | None = DEFAULT_DECISION_EXPANSIONS,
         lookahead: int = 1,
+        strict: bool = False,
     ) -> None:
         if not isinstance(lookahead, int) or lookahead < 1:
             raise ConfigError(f"lookahead must be a whole number >= 1, not {lookahead!r}")
         self.domain = domain
-        self.policy = policy if policy is not None else Adaptive()
+        self.policy = as_policy("adaptive" if policy is None else policy)
         self.policy.check(domain)
         self.name = name
         self.max_repairs = max_repairs
         self.max_expansions = check_max_expansions(max_expansions)
         self.lookahead = lookahead
+        self.strict = strict
         self._cells: Any = None
         self._serial = 0
         self._overrides: dict[str, list[tuple[Task | None, str]]] = {}
@@ -128,7 +137,8 @@ class Agent:
         """Take one online decision in ``state``: the next action to execute, and why."""
         self._serial += 1
         events: list[DirectiveEvent] = []
-        heeds = self.policy.heeds_directives and bool(self.domain.directives)
+        checks = bool(self.domain.directives)
+        heeds = self.policy.heeds_directives
         # The task the agent was working on when the decision began, whatever repairs do.
         task = self._cells[0] if self._cells is not None else None
         for _ in range(self.max_repairs + 1):
@@ -145,33 +155,17 @@ class Agent:
             if action is None:
                 self._cells = None
                 return Decision(self.name, IDLE, None, (), tuple(events), tick, task)
-            if heeds:
-                discrepancy = self._discrepancy(state, found, events)
-                if discrepancy is not None:
-                    tasks = [action, *from_cells(found.rest)]
-                    response = self.policy.respond(self.domain, discrepancy, state, tasks)
-                    if response is None or isinstance(response, Abandon):
-                        response = response or Abandon()
-                        events.append(_event(discrepancy, ABANDON, note=response.note,
-                                             alternatives=response.alternatives,
-                                             stop=response.stop))
-                        self._cells = None
-                        return Decision(self.name, ABANDONED, None, _chain(found.node),
-                                        tuple(events), tick, task)
-                    new_tasks = list(response.tasks) if not isinstance(response, list) else [
-                        check_task(t, "the policy's repair") for t in response
-                    ]
-                    self._check_declared(new_tasks, discrepancy)
-                    replacement = getattr(response, "replacement", None)
-                    if new_tasks != tasks:
-                        events.append(_event(
-                            discrepancy, REPAIRED, replacement=replacement,
-                            alternatives=getattr(response, "alternatives", ()),
-                            note=getattr(response, "note", ""), tasks=tuple(new_tasks)))
-                        self._cells = to_cells(new_tasks)
-                        continue
-                    events.append(_event(discrepancy, UNCHANGED,
-                                         note=getattr(response, "note", "")))
+            if checks and not heeds:
+                self._record_ignored(state, found, events)
+            elif checks:
+                outcome = self._repair_tasks_if_needed(state, found, events)
+                if outcome == ABANDON:
+                    self._cells = None
+                    return Decision(self.name, ABANDONED, None, _chain(found.node),
+                                    tuple(events), tick, task)
+                if isinstance(outcome, list):
+                    self._cells = to_cells(outcome)
+                    continue
             self._cells = found.rest
             return Decision(self.name, ACTED, action, _chain(found.node), tuple(events), tick,
                             task)
@@ -201,14 +195,85 @@ class Agent:
         """The decision as a sentence, with this agent's domain's task names."""
         return decision.sentence(self.domain.format_task)
 
-    def _discrepancy(
+    def _repair_tasks_if_needed(
         self, state: Any, found: FirstAction, events: list[DirectiveEvent]
+    ) -> list[Task] | str | None:
+        """RepairTasksIfNeeded (lines 25-33) on ``a0``: the new task list, or what else.
+
+        Returns the repaired task list when a repair changed it, :data:`ABANDON` when the
+        policy abandoned, or None when ``a0`` goes ahead. A repair that keeps the task
+        list answers only its own D-discrepancy: the checks go on with the next one, so
+        an immediate repair that keeps the list still leaves the projected check to run.
+        """
+        action = found.action
+        assert action is not None  # decide() returns IDLE before checking when there is none
+        tasks = [action, *from_cells(found.rest)]
+        answered: set[tuple[str, str, int]] = set()
+        while True:
+            discrepancy = self._discrepancy(state, found, events, answered)
+            if discrepancy is None:
+                return None
+            response = self.policy.respond(self.domain, discrepancy, state, tasks)
+            if response is None or isinstance(response, Abandon):
+                response = response or Abandon()
+                events.append(_event(discrepancy, ABANDON, note=response.note,
+                                     alternatives=response.alternatives,
+                                     stop=response.stop))
+                return ABANDON
+            new_tasks = list(response.tasks) if not isinstance(response, list) else [
+                check_task(t, "the policy's repair") for t in response
+            ]
+            self._check_declared(new_tasks, discrepancy)
+            note = getattr(response, "note", "")
+            if new_tasks != tasks:
+                events.append(_event(
+                    discrepancy, REPAIRED, replacement=getattr(response, "replacement", None),
+                    alternatives=getattr(response, "alternatives", ()),
+                    note=note, tasks=tuple(new_tasks)))
+                return new_tasks
+            event = _event(discrepancy, UNCHANGED, note=note)
+            events.append(event)
+            if self.strict and event.kept_violation:
+                raise KeptViolationError(
+                    f"agent {self.name}: {KEPT_VIOLATION} "
+                    f"({event.sentence(self.name, self.domain.format_task)}); "
+                    f"strict=True refuses to let it through"
+                )
+            answered.add(_key(discrepancy))
+
+    def _record_ignored(self, state: Any, found: FirstAction,
+                        events: list[DirectiveEvent]) -> None:
+        """Record every D-discrepancy a policy that heeds no directive walks into.
+
+        The same checks as RepairTasksIfNeeded's (lines 26-31), on s and on a0(s), but
+        nothing is answered: the events only make Compliant's violations visible.
+        """
+        action = found.action
+        assert action is not None  # decide() returns IDLE before checking when there is none
+        ignored_by = type(self.policy).__name__
+        for kind, checked in ((IMMEDIATE, state), (PROJECTED, found.projected)):
+            for directive in self.domain.directives:
+                witness = directive.predicate(checked, self.name)
+                if witness:
+                    discrepancy = Discrepancy(kind, directive, witness, self.name, action,
+                                              pending=self._cells, lookahead=self.lookahead)
+                    events.append(_event(discrepancy, IGNORED, note=ignored_by))
+
+    def _discrepancy(
+        self, state: Any, found: FirstAction, events: list[DirectiveEvent],
+        answered: set[tuple[str, str, int]],
     ) -> Discrepancy | None:
-        """RepairTasksIfNeeded's checks (lines 26-31): every directive on s, then on a0(s)."""
+        """RepairTasksIfNeeded's checks (lines 26-31): every directive on s, then on a0(s).
+
+        D-discrepancies in ``answered`` (already answered, or overridden, in this trip)
+        are passed over; an overridden one is recorded once and added to ``answered``.
+        """
         action = found.action
         assert action is not None  # decide() returns IDLE before checking when there is none
         for kind, checked in ((IMMEDIATE, state), (PROJECTED, found.projected)):
             for directive in self.domain.directives:
+                if (kind, directive.name, 1) in answered:
+                    continue
                 witness = directive.predicate(checked, self.name)
                 if not witness:
                     continue
@@ -218,12 +283,14 @@ class Agent:
                 if by is None:
                     return discrepancy
                 events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
+                answered.add(_key(discrepancy))
         if self.lookahead > 1:
-            return self._look_ahead(found, action, events)
+            return self._look_ahead(found, action, events, answered)
         return None
 
     def _look_ahead(
-        self, found: FirstAction, action: Task, events: list[DirectiveEvent]
+        self, found: FirstAction, action: Task, events: list[DirectiveEvent],
+        answered: set[tuple[str, str, int]],
     ) -> Discrepancy | None:
         """Check pi_k(s) for k = 2..lookahead by decomposing ahead, executing nothing.
 
@@ -240,6 +307,8 @@ class Agent:
             if ahead is None or ahead.action is None:
                 return None
             for directive in self.domain.directives:
+                if (PROJECTED, directive.name, depth) in answered:
+                    continue
                 witness = directive.predicate(ahead.projected, self.name)
                 if not witness:
                     continue
@@ -250,6 +319,7 @@ class Agent:
                 if by is None:
                     return discrepancy
                 events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
+                answered.add(_key(discrepancy))
             state, cells = ahead.projected, ahead.rest
         return None
 
@@ -263,6 +333,11 @@ class Agent:
             if task is None or task in current or any(task == t for t, _ in chain):
                 return by
         return None
+
+
+def _key(discrepancy: Discrepancy) -> tuple[str, str, int]:
+    """What identifies a D-discrepancy within one decision: kind, directive, depth."""
+    return discrepancy.kind, discrepancy.directive.name, discrepancy.depth
 
 
 def _chain(node: Any) -> tuple[tuple[Task, str | None], ...]:

@@ -20,9 +20,22 @@ FAILED = "failed"
 """No method sequence led to an applicable action; the task list was dropped."""
 
 REPAIRED = "repaired"
+"""The repair changed the task list."""
 ABANDON = "abandoned"
+"""The agent abandoned its task (or, with ``stop``, stopped for good)."""
 OVERRIDDEN = "overridden"
+"""A user override let the violating action through."""
 UNCHANGED = "unchanged"
+"""The repair returned the same task list, so the action went ahead."""
+IGNORED = "ignored"
+"""The policy does not heed directives (Compliant): the action went ahead unchecked."""
+
+RESPONSES = (REPAIRED, ABANDON, OVERRIDDEN, UNCHANGED, IGNORED)
+"""Every event response, in the order the trace format lists them."""
+
+KEPT_VIOLATION = "repair kept the violating step"
+"""The mark of a projected D-discrepancy whose repair kept the task list (see
+:attr:`DirectiveEvent.kept_violation`)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -35,11 +48,13 @@ class DirectiveEvent:
         witness: what its predicate returned (e.g. the red zone's number).
         violation: the phrase for it: ``"it would enter red zone 7"``.
         action: the action the agent was about to take (``a0``).
-        response: ``"repaired"``, ``"abandoned"``, ``"overridden"`` or ``"unchanged"``
-            (the repair kept the task list, so the action went ahead).
+        response: ``"repaired"``, ``"abandoned"``, ``"overridden"``, ``"unchanged"``
+            (the repair kept the task list, so the action went ahead) or ``"ignored"``
+            (the policy does not heed directives: Compliant).
         replacement: the action the repair put in place of ``action``, if any.
         alternatives: what the repair considered, as ``(action, score)`` pairs or actions.
-        note: the repair's or abandonment's reason, e.g. ``"9 steps from pink instead of 11"``.
+        note: the repair's or abandonment's reason, e.g. ``"9 steps from pink instead of 11"``;
+            for ``"ignored"``, the policy that ignored it (``"Compliant"``).
         overridden_by: who overrode the directive, for ``"overridden"``.
         tasks: the task list the repair produced.
         depth: how many actions ahead the violation lies (1 unless the agent looks ahead).
@@ -63,6 +78,14 @@ class DirectiveEvent:
     trigger: Task | None = None
     stop: bool = False
 
+    @property
+    def kept_violation(self) -> bool:
+        """True when a repair kept the step that breaks the directive (projected, unchanged).
+
+        Algorithm 1 then lets the violating action through; the sentence says so first.
+        """
+        return self.response == UNCHANGED and self.kind == "projected"
+
     def sentence(self, agent: Any, fmt: TaskFormatter = format_task) -> str:
         """This event as one plain sentence."""
         act = fmt(self.action)
@@ -70,11 +93,13 @@ class DirectiveEvent:
         if self.depth > 1 and self.trigger is not None:
             label += f", {self.depth} actions ahead at {fmt(self.trigger)}"
         who = _agent_label(agent)
+        went_ahead = f"{who} went ahead with {act} although {self.violation} ({label})"
         if self.response == OVERRIDDEN:
-            return (
-                f"{who} went ahead with {act} although {self.violation} ({label}): "
-                f"{self.directive} was overridden by {self.overridden_by}"
-            )
+            return f"{went_ahead}: {self.directive} was overridden by {self.overridden_by}"
+        if self.response == IGNORED:
+            return f"{went_ahead}: ignored: {self.note or 'its policy heeds no directive'}"
+        if self.kept_violation:
+            return f"{went_ahead}: {KEPT_VIOLATION}" + (f": {self.note}" if self.note else "")
         if self.kind == "immediate":
             head = f"{who} stopped before {act}: {self.violation} ({label})"
         else:
@@ -106,6 +131,7 @@ class DirectiveEvent:
             "depth": self.depth,
             "trigger": None if self.trigger is None else list(self.trigger),
             "stop": self.stop,
+            "kept_violation": self.kept_violation,
         }
 
 
@@ -134,8 +160,16 @@ class Decision:
 
     @property
     def refused(self) -> bool:
-        """True when the agent met a D-discrepancy that it did not let through."""
-        return any(e.response != OVERRIDDEN for e in self.events)
+        """True when the agent met a D-discrepancy that it did not let through.
+
+        Overridden and ignored (Compliant) D-discrepancies are let through.
+        """
+        return any(e.response not in _LET_THROUGH for e in self.events)
+
+    @property
+    def ignored(self) -> bool:
+        """True when the agent's policy ignored a D-discrepancy it met (Compliant)."""
+        return any(e.response == IGNORED for e in self.events)
 
     @property
     def stopped(self) -> bool:
@@ -178,6 +212,9 @@ class Decision:
             "events": [e.to_dict(fmt) for e in self.events],
             "sentence": self.sentence(fmt),
         }
+
+
+_LET_THROUGH = (OVERRIDDEN, IGNORED)
 
 
 def _agent_label(agent: Any) -> str:

@@ -6,8 +6,9 @@ subclassing :class:`Policy` and overriding :meth:`Policy.respond`.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 from rhtn.errors import ConfigError, DomainError
 from rhtn.htn.tasks import Task
@@ -120,3 +121,38 @@ def policy_named(name: str) -> Policy:
         raise ConfigError(
             f"unknown agent {name!r}; choose one of {', '.join(POLICIES)}"
         ) from None
+
+
+PolicyLike: TypeAlias = "str | type[Policy] | Policy"
+"""What every part of rhtn accepts as a policy: a name, a Policy subclass or an instance."""
+
+
+def as_policy(
+    policy: object,
+    named: Callable[[str], Policy] = policy_named,
+    names: Iterable[str] = POLICIES,
+) -> Policy:
+    """The policy ``policy`` stands for: a name (looked up with ``named``), a class, an instance.
+
+    ``names`` are the names ``named`` knows, for the error message. Anything else is
+    refused with one :class:`~rhtn.errors.ConfigError`, the same wherever a policy is
+    taken (``rhtn.Agent``, ``run_episode``, ``play``, ``DirectiveShield``).
+
+    >>> as_policy("adaptive"), as_policy(Compliant), as_policy(Nonadaptive())
+    (Adaptive(), Compliant(), Nonadaptive())
+    """
+    if isinstance(policy, Policy):
+        return policy
+    if isinstance(policy, str):
+        return named(policy)
+    if isinstance(policy, type) and issubclass(policy, Policy):
+        return policy()
+    raise ConfigError(policy_error(policy, names))
+
+
+def policy_error(policy: object, names: Iterable[str] = POLICIES) -> str:
+    """The one message for a value that is not a policy."""
+    return (
+        f"a policy is a name ({', '.join(names)}), a Policy subclass or a Policy "
+        f"instance, not {policy!r}"
+    )

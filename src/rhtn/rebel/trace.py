@@ -2,7 +2,10 @@
 
 A trace line is a JSON object with a ``"type"`` key; decisions are written with
 ``"type": "decision"`` (see :meth:`rhtn.rebel.decision.Decision.to_dict`). Worlds add
-their own records (``"episode"``, ``"tick"``) to the same file.
+their own records (``"episode"``, ``"tick"``) to the same file. Every trace starts with
+an ``"episode"`` header record: a world writes its own, and :class:`TraceWriter` writes a
+plain one (:func:`header_record`) when the first record it is given is anything else, so
+``rhtn explain`` reads a trace of any domain.
 """
 
 from __future__ import annotations
@@ -21,20 +24,48 @@ class TraceError(RhtnError, ValueError):
     """A trace file that cannot be read: names the file, the line and what is wrong."""
 
 
+TRACE_VERSION = 1
+"""The version of the trace format (``docs/trace-format.md``) the header records carry."""
+
+
+def header_record(domain: str | None = None, agent: str | None = None) -> dict[str, Any]:
+    """The plain ``episode`` header a trace of a domain of one's own starts with.
+
+    >>> header_record("corridor", "adaptive")
+    {'type': 'episode', 'version': 1, 'domain': 'corridor', 'agent': 'adaptive'}
+    """
+    record: dict[str, Any] = {"type": "episode", "version": TRACE_VERSION}
+    if domain is not None:
+        record["domain"] = domain
+    if agent is not None:
+        record["agent"] = agent
+    return record
+
+
 class TraceWriter:
     """Write decisions (and other records) to a JSON Lines file, one object a line.
 
     Use as a context manager; lines are flushed on close, so a reader sees whole lines.
+    The first line is always an ``episode`` header: when the first record written is not
+    one, the writer writes :func:`header_record` of ``domain`` and ``agent`` before it.
 
     >>> import io
     >>> out = io.StringIO()
-    >>> w = TraceWriter(out)
+    >>> w = TraceWriter(out, domain="corridor")
     >>> w.write_record({"type": "note", "text": "hello"})
-    >>> out.getvalue()
-    '{"type": "note", "text": "hello"}\\n'
+    >>> print(out.getvalue(), end="")
+    {"type": "episode", "version": 1, "domain": "corridor"}
+    {"type": "note", "text": "hello"}
     """
 
-    def __init__(self, target: str | Path | IO[str], fmt: TaskFormatter = format_task) -> None:
+    def __init__(
+        self,
+        target: str | Path | IO[str],
+        fmt: TaskFormatter = format_task,
+        *,
+        domain: str | None = None,
+        agent: str | None = None,
+    ) -> None:
         if isinstance(target, str | Path):
             self._file: IO[str] = open(target, "w", encoding="utf-8")  # noqa: SIM115
             self._owned = True
@@ -42,13 +73,23 @@ class TraceWriter:
             self._file = target
             self._owned = False
         self.fmt = fmt
+        self.domain = domain
+        self.agent = agent
+        self._headed = False
 
     def write(self, decision: Decision) -> None:
         """Append one decision."""
         self.write_record(decision.to_dict(self.fmt))
 
     def write_record(self, record: dict[str, Any]) -> None:
-        """Append one JSON object (it must have a ``"type"``)."""
+        """Append one JSON object (it must have a ``"type"``), after the header if it is due."""
+        if not self._headed:
+            self._headed = True
+            if record.get("type") != "episode":
+                self._write(header_record(self.domain, self.agent))
+        self._write(record)
+
+    def _write(self, record: dict[str, Any]) -> None:
         self._file.write(json.dumps(record, default=_jsonable) + "\n")
 
     def close(self) -> None:

@@ -20,15 +20,13 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from rhtn.limits import MAX_GRID_SIDE, MAX_TRACE_BYTES, MAX_TRACE_DEPTH
-from rhtn.rebel.trace import TraceError, iter_numbered
-
-#: The trace format version this rhtn reads and writes (the episode record's ``version``).
-TRACE_VERSION = 1
+from rhtn.rebel.decision import RESPONSES
+from rhtn.rebel.trace import TRACE_VERSION, TraceError, iter_numbered
 
 AGENT_STATUSES = ("active", "reached", "abandoned", "stopped", "dead")
 DECISION_STATUSES = ("acted", "idle", "abandoned", "failed")
 EVENT_KINDS = ("immediate", "projected")
-EVENT_RESPONSES = ("repaired", "abandoned", "overridden", "unchanged")
+EVENT_RESPONSES = RESPONSES
 EVENT_FIELDS = (
     "kind",
     "directive",
@@ -110,10 +108,12 @@ def scan_trace(path: str | Path) -> Iterator[tuple[int, dict[str, Any]]]:
     """Yield ``(line number, record)`` of a trace file of any size, each checked in turn.
 
     Memory stays bounded by one record: nothing but what later checks need is kept.
+    Besides a world's trace, this reads a trace of a domain of one's own, which starts
+    with :func:`rhtn.rebel.trace.header_record` (no map, no tick records needed).
     Raises :class:`~rhtn.rebel.trace.TraceError` at the first wrong record (after
-    yielding the ones before it) and at the end for a trace with no tick record.
+    yielding the ones before it) and at the end for a world's trace with no tick record.
     """
-    checker = TraceChecker(str(path))
+    checker = TraceChecker(str(path), drawable=False)
     for number, record in iter_numbered(path):
         checker.check(record, f"{path}, line {number}")
         yield number, record
@@ -150,10 +150,14 @@ class TraceChecker:
 
     Call :meth:`check` on each record, then :meth:`finish`. Only the episode record and
     the last tick number are kept, so a trace of any length is checked in bounded memory.
+    ``drawable`` False also accepts a trace of a domain of one's own (its header has no
+    map): only its decisions are checked, for ``rhtn explain``.
     """
 
-    def __init__(self, source: str | None = None) -> None:
+    def __init__(self, source: str | None = None, *, drawable: bool = True) -> None:
         self.source = source
+        self.drawable = drawable
+        self.plain = False
         self.episode: dict[str, Any] | None = None
         self.ticks = 0
         self.last_tick: int | None = None
@@ -178,8 +182,20 @@ class TraceChecker:
         if kind == "episode":
             if self.episode is not None:
                 raise TraceError(f"{where}: a second episode record (one trace, one episode)")
-            _check_episode(check, record)
+            self.plain = "hazard_kind" not in record and "width" not in record
+            if self.plain and self.drawable:
+                raise TraceError(
+                    f"{where}: a trace of domain {_show(record.get('domain', '?'))} has no "
+                    f"map to draw; only a world's trace (rhtn run --trace) can be replayed or "
+                    f"rendered, and rhtn explain reads this one"
+                )
+            if self.plain:
+                _check_header(check, record)
+            else:
+                _check_episode(check, record)
             self.episode = record
+        elif kind == "tick" and self.plain:
+            check.fail("tick", "comes in a world's trace only, not after a plain header")
         elif kind == "tick":
             assert self.episode is not None
             _check_tick(check, record, self.episode)
@@ -191,7 +207,7 @@ class TraceChecker:
             self.ticks += 1
         elif kind == "decision":
             assert self.episode is not None
-            _check_decision(check, record, self.episode)
+            _check_decision(check, record, None if self.plain else self.episode)
         elif kind == "measures":
             if self.measures:
                 raise TraceError(f"{where}: a second measures record (it comes once, last)")
@@ -202,7 +218,7 @@ class TraceChecker:
         """Refuse a trace that ended without any record or without a tick record."""
         if not self.records:
             raise TraceError(f"{self.source or 'the trace'}: no records (an empty trace)")
-        if not self.ticks:
+        if not self.ticks and not self.plain:
             raise TraceError(
                 f"{self.source or 'the trace'}: no tick record, so there is nothing to draw"
             )
@@ -359,6 +375,17 @@ def _check_episode(c: _Check, record: dict[str, Any]) -> None:
         _check_goal_index(c, c.get(agent, "goal", f"{name}.goal"), f"{name}.goal", len(goals))
 
 
+def _check_header(c: _Check, record: dict[str, Any]) -> None:
+    """The plain header of a trace of a domain of one's own (no map)."""
+    version = c.get(record, "version", "version")
+    c.integer(version, "version", 1)
+    if version != TRACE_VERSION:
+        c.fail("version", f"is {version}: this rhtn reads trace version {TRACE_VERSION}")
+    for key in ("domain", "agent"):
+        if key in record:
+            c.text(record[key], key)
+
+
 def _check_goal_index(c: _Check, value: Any, name: str, count: int) -> None:
     c.integer(value, name, 0, none=True)
     if value is not None and value >= count:
@@ -404,12 +431,18 @@ def _check_tick(c: _Check, record: dict[str, Any], episode: dict[str, Any]) -> N
     c.obj(c.get(record, "measures", "measures"), "measures")
 
 
-def _check_decision(c: _Check, record: dict[str, Any], episode: dict[str, Any]) -> None:
+def _check_decision(
+    c: _Check, record: dict[str, Any], episode: dict[str, Any] | None
+) -> None:
+    """A decision record; ``episode`` None for a plain header, which lists no agents."""
     c.integer(c.get(record, "tick", "tick"), "tick", 0, none=True)
     agent = c.get(record, "agent", "agent")
-    names = {a["id"] for a in episode["agents"]} | {a["name"] for a in episode["agents"]}
-    if isinstance(agent, list | dict) or agent not in names:
-        c.fail("agent", f"names no agent of the episode record: {_show(agent)}")
+    if isinstance(agent, list | dict):
+        c.fail("agent", f"must be a name or an id, got {_show(agent)}")
+    if episode is not None:
+        names = {a["id"] for a in episode["agents"]} | {a["name"] for a in episode["agents"]}
+        if agent not in names:
+            c.fail("agent", f"names no agent of the episode record: {_show(agent)}")
     c.choice(c.get(record, "status", "status"), "status", DECISION_STATUSES)
     c.task(c.get(record, "action", "action"), "action", none=True)
     if "task" in record:

@@ -391,11 +391,26 @@
     return [];
   }
 
+  // The slider index an event is shown at: the tick its decision produced (tick N),
+  // one after the tick record the agent decided on (entry.at, tick N-1).
+  function shownAt(entry) {
+    return Math.min(entry.at + 1, lastIndex);
+  }
+
+  function agentDisc(tick, agentId) {
+    const me = tick.agents.find(function (a) { return a.id === agentId; });
+    if (!me) return null;
+    return { agent: me, x: (me.cell[0] + 0.5) * cell, y: (me.cell[1] + 0.5) * cell, r: cell / 2 - Math.max(1.5, cell / 12) };
+  }
+
   function drawHighlight(tick) {
     const entry = state.selected;
     if (!entry) return;
+    const shown = state.index === shownAt(entry);
+    // At the event's tick, the zone and the moves are those of the state the agent decided on.
+    const seen = shown ? ticks[entry.at] : tick;
     // The directive's zone (or monster): its witness names it.
-    const cells = witnessCells(entry.event.witness, tick);
+    const cells = witnessCells(entry.event.witness, seen);
     if (cells.length) {
       const xs = cells.map(function (c) { return c[0]; });
       const ys = cells.map(function (c) { return c[1]; });
@@ -414,23 +429,25 @@
       ctx.restore();
     }
     if (!entry.agent) return;
-    const me = tick.agents.find(function (a) { return a.id === entry.agent.id; });
-    if (!me) return;
+    const disc = agentDisc(tick, entry.agent.id);
+    if (!disc) return;
     // The agent is lifted: drawn full size at its cell's centre, over any agents that
     // share the cell (and over the start's label), so its ring and moves can be seen.
-    const disc = { x: (me.cell[0] + 0.5) * cell, y: (me.cell[1] + 0.5) * cell, r: cell / 2 - Math.max(1.5, cell / 12) };
-    drawDisc(me, disc);
-    if (state.index === entry.at) {
+    drawDisc(disc.agent, disc);
+    if (shown) {
+      const from = agentDisc(seen, entry.agent.id) || disc;
       const event = entry.event;
       if (wentAhead(event)) {
         // The repair kept the move (a soft directive broken on purpose, or trouble seen
-        // further ahead) or a user overrode the directive: the move was taken.
-        arrow(me.cell, disc, event.action[0], palette.chosen, false);
+        // further ahead), a user overrode the directive, or the policy ignores
+        // directives (Compliant): the move was taken.
+        arrow(from.agent.cell, from, event.action[0], palette.chosen, false);
       } else {
-        arrow(me.cell, disc, event.action[0], palette.rejected, true);
+        arrow(from.agent.cell, from, event.action[0], palette.rejected, true);
       }
-      if (event.replacement && event.replacement[0] === "stay") waitMark(disc, MOVES[event.action[0]]);
-      else if (event.replacement) arrow(me.cell, disc, event.replacement[0], palette.chosen, false);
+      if (event.replacement && event.replacement[0] === "stay") waitMark(from, MOVES[event.action[0]]);
+      else if (event.replacement) arrow(from.agent.cell, from, event.replacement[0], palette.chosen, false);
+      if (from !== disc && (from.x !== disc.x || from.y !== disc.y)) ring(from.x, from.y, from.r);
     }
     ring(disc.x, disc.y, disc.r);
   }
@@ -455,7 +472,7 @@
   }
 
   function wentAhead(event) {
-    return event.response === "unchanged" || event.response === "overridden";
+    return event.response === "unchanged" || event.response === "overridden" || event.response === "ignored";
   }
 
   // An abandonment that stops the agent for good (boxed in, or only hard directives left):
@@ -622,7 +639,7 @@
   function updateEventMarks() {
     for (const entry of entries) {
       const classes = [];
-      if (entry.at === state.index) classes.push("now");
+      if (shownAt(entry) === state.index) classes.push("now");
       if (state.selected === entry) classes.push("selected");
       entry.item.className = classes.join(" ");
     }
@@ -631,14 +648,14 @@
   function updateNote() {
     const note = document.getElementById("view-note");
     const entry = state.selected;
-    if (entry && entry.at === state.index) {
+    if (entry && shownAt(entry) === state.index) {
       const event = entry.event;
       let how = "the refused move is the red dashed line ending in a cross, the move taken the green arrow";
       if (wentAhead(event)) how = "the green arrow is the move it went ahead with";
       if (event.replacement && event.replacement[0] === "stay") how = "the refused move is the red dashed line ending in a cross; the green pause sign: it waits";
       else if (stops(event)) how = "the refused move is the red dashed line ending in a cross; no safe way on was left, so it stopped";
-      note.textContent = "The map shows the state " + agentLabel(entry.agent) + " saw when it decided in tick "
-        + tickOf(entry) + ": " + how + ".";
+      note.textContent = "The map shows tick " + tickOf(entry) + "; the moves start from the cell "
+        + agentLabel(entry.agent) + " decided in, on the state of the tick before: " + how + ".";
       note.hidden = false;
     } else {
       note.hidden = true;
@@ -706,7 +723,7 @@
     pause();
     state.selected = entry;
     explain(entry);
-    setIndex(entry ? entry.at : state.index);
+    setIndex(entry ? shownAt(entry) : state.index);
     if (entry) showInList(entry.item);
   }
 

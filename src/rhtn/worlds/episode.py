@@ -23,7 +23,8 @@ from rhtn.errors import ConfigError
 from rhtn.htn.tasks import Task
 from rhtn.rebel.agent import Agent
 from rhtn.rebel.decision import ABANDONED, ACTED, Decision
-from rhtn.rebel.policies import Policy
+from rhtn.rebel.policies import Policy, PolicyLike
+from rhtn.rebel.policies import as_policy as policy_of
 from rhtn.rebel.trace import TraceWriter
 from rhtn.worlds.config import gap_setting, make_config
 from rhtn.worlds.registry import world_named
@@ -38,20 +39,14 @@ def reach_tasks(agent: int, goal: int | None) -> list[Task]:
     return [] if goal is None else [("reach", agent, goal)]
 
 
-def as_policy(agent: str | Policy, patience: int | None = None) -> Policy:
-    """The policy an ``agent`` argument names: a variant's name or a Policy object.
+def as_policy(agent: PolicyLike, patience: int | None = None) -> Policy:
+    """The policy an ``agent`` argument stands for: a variant's name, a Policy class or object.
 
     ``patience`` sets ``adaptive-wait``'s bound of ticks (it is refused for any other).
     """
-    if isinstance(agent, Policy):
-        if patience is not None:
-            raise ConfigError("patience goes with an agent named adaptive-wait, not a Policy")
-        return agent
-    if isinstance(agent, str):
-        return variant_named(agent, patience=patience)
-    raise ConfigError(
-        f"agent must be one of {', '.join(VARIANTS)} or a Policy object, not {agent!r}"
-    )
+    if patience is not None and not isinstance(agent, str):
+        raise ConfigError("patience goes with an agent named adaptive-wait, not a Policy")
+    return policy_of(agent, lambda name: variant_named(name, patience=patience), VARIANTS)
 
 
 def world_settings(world: str, gap: int | None, config: dict[str, Any]) -> dict[str, Any]:
@@ -75,7 +70,7 @@ class Episode:
     def __init__(
         self,
         world: str,
-        agent: str | Policy = "adaptive",
+        agent: PolicyLike = "adaptive",
         p: float = 0.0,
         seed: int = 0,
         *,
@@ -117,7 +112,7 @@ class Episode:
 
 def play(
     world: GridWorld,
-    agent: str | Policy = "adaptive",
+    agent: PolicyLike = "adaptive",
     *,
     lookahead: int = 1,
     patience: int | None = None,
@@ -249,7 +244,7 @@ def _stops(decision: Decision) -> bool:
 
 def run_episode(
     world: str,
-    agent: str | Policy = "adaptive",
+    agent: PolicyLike = "adaptive",
     p: float = 0.0,
     seed: int = 0,
     *,
