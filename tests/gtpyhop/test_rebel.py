@@ -115,7 +115,8 @@ def test_decisions_go_to_a_trace_one_json_line_each(travel, simple_htn):
     out = io.StringIO()
     run = gtpyhop.rebel_lookahead(simple_htn.state0, [("travel", "alice", "park")],
                                   policy=Adaptive(), trace=TraceWriter(out))
-    lines = [json.loads(line) for line in out.getvalue().splitlines()]
+    header, *lines = [json.loads(line) for line in out.getvalue().splitlines()]
+    assert header["type"] == "episode"  # the writer's header, so rhtn explain reads it
     assert len(lines) == len(run.decisions) == 2
     assert lines[0]["action"] == ["walk", "alice", "home_a", "park"]
     assert lines[1]["status"] == "idle"
@@ -272,6 +273,6 @@ def test_the_trace_names_multigoals_as_gtpyhop_prints_them(grid):
     start = State("s", at={"robot": (0, 0)}, puddles={"cells": frozenset()})
     goal = Multigoal("corner", at={"robot": (0, 1)})
     gtpyhop.rebel_lookahead(start, [goal], policy=Compliant(), trace=TraceWriter(out))
-    first = json.loads(out.getvalue().splitlines()[0])
+    first = json.loads(out.getvalue().splitlines()[1])  # after the header
     assert first["chain"][0][0] == ["_multigoal", "<Multigoal corner>"]
     assert "for <Multigoal corner>" in first["sentence"]
