@@ -1,22 +1,36 @@
-"""``rhtn reproduce``: the paper's whole experiment, then its figures and the report."""
+"""``rhtn reproduce``: the paper's whole experiment on R replicate seed sets, then its
+figures and the report."""
 
 from __future__ import annotations
 
 import argparse
 
-from rhtn.cli.sweep import add_backend_arguments, describe
+from rhtn.cli.sweep import add_backend_arguments, add_set_argument, describe, set_overrides
 
 HELP = (
     "Run the paper's experiment (both worlds, 3 agents, 11 p, 100 episodes: 6,600 "
-    "episodes), then draw the figures and write DIR/REPORT.md; --extended adds the "
-    "variants and options beyond the paper."
+    "episodes) on R replicate seed sets (default 5), then draw the figures and write "
+    "DIR/REPORT.md with each claim's 'holds in k of R'; --extended adds the variants and "
+    "options beyond the paper."
 )
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``rhtn reproduce``."""
+    from rhtn.lab.replicates import DEFAULT_REPLICATES
+
     parser.add_argument(
         "--out", default="results", metavar="DIR", help="results directory (default results)"
+    )
+    parser.add_argument(
+        "--replicates",
+        type=int,
+        default=DEFAULT_REPLICATES,
+        metavar="R",
+        help=f"independent seed sets to test every claim on (default {DEFAULT_REPLICATES}); "
+        "replicate r uses base seed --seed + r and is stored in DIR/replicates/replicate-r "
+        "(replicate 0 in DIR itself, which the figures show); a claim is reproduced when "
+        "it holds in at least four fifths of them, rounded up (4 of 5)",
     )
     parser.add_argument(
         "--extended",
@@ -25,25 +39,35 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "lookahead 3, wind 0.1) on the paper's grid into DIR/extended, time their "
         "decisions, and add a 'Beyond the paper' section to the report",
     )
+    add_set_argument(parser)
     add_backend_arguments(parser)
 
 
 def main(args: argparse.Namespace) -> int:
-    """Sweep the paper's grid (resuming what is stored), then report; returns 0."""
+    """Sweep the paper's grid on every replicate (resuming what is stored), then report."""
     from rhtn.cli.report import describe_report
-    from rhtn.lab.grid import paper_grid
+    from rhtn.lab.grid import PAPER_WORLDS, paper_grid
+    from rhtn.lab.replicates import check_replicates, run_replicates
     from rhtn.lab.report import write_report
-    from rhtn.lab.sweep import run_sweep
 
-    result = run_sweep(
-        paper_grid(args.seed),
+    replicates = check_replicates(args.replicates)
+    overrides = set_overrides(PAPER_WORLDS, args.set)
+
+    def done(r: int, result: object) -> None:
+        print(f"replicate {r} (base seed {args.seed + r}): {describe(result)}", flush=True)
+
+    run_replicates(
+        paper_grid,
         args.out,
+        replicates,
+        base_seed=args.seed,
+        on_done=done,
         backend=args.backend,
         workers=args.workers,
         ray_address=args.ray_address,
         chunk=args.chunk,
+        overrides=overrides,
     )
-    print(describe(result))
     if args.extended:
         from rhtn.lab.extended import ARMS, run_extended, time_decisions
 
@@ -55,8 +79,10 @@ def main(args: argparse.Namespace) -> int:
             ray_address=args.ray_address,
             chunk=args.chunk,
         )
-        for arm, done in zip(ARMS, extended, strict=True):
-            print(f"{arm.label}: {describe(done)}")
+        for arm, finished in zip(ARMS, extended, strict=True):
+            print(f"{arm.label}: {describe(finished)}")
         print(f"decision times (a separate serial pass): {time_decisions(args.out, args.seed)}")
-    print(describe_report(write_report(args.out)))
+    files = write_report(args.out, replicates=replicates)
+    print(describe_report(files))
+    print(files.headline())
     return 0

@@ -1,7 +1,9 @@
 """The report of a results directory: ``REPORT.md``, ``summary.csv`` and the figures.
 
 Everything is read back from ``DIR/results.sqlite``, so the report describes exactly the
-episodes stored, whichever sweeps produced them.
+episodes stored, whichever sweeps produced them. When ``DIR`` holds replicate seed sets
+(:mod:`rhtn.lab.replicates`), every claim is also tested on each, and the claims table
+says in how many it holds; the figures and tables show replicate 0.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from rhtn.lab.claims import CLAIMS, FAILS, HOLDS, UNTESTED, Verdict, check_claim
 from rhtn.lab.figures import FIGURES_DIR, figure_name, plot_figures
 from rhtn.lab.grid import PAPER_AGENTS, PAPER_WORLDS
 from rhtn.lab.measures import measure_label, measures_of, world_title
+from rhtn.lab.replicates import Tally, replicate_verdicts, reproduced_at, tally
 from rhtn.lab.stats import Cell, summarise
 from rhtn.lab.store import ResultsStore
 
@@ -37,12 +40,31 @@ SUMMARY_FILE = "summary.csv"
 
 @dataclass(frozen=True)
 class ReportFiles:
-    """The files a report wrote, and how many of the paper's claims hold."""
+    """The files a report wrote, the claims' verdicts on replicate 0, and their tallies
+    over every replicate (one replicate when the directory holds no others)."""
 
     report: Path
     summary: Path
     figures: tuple[Path, ...]
     verdicts: tuple[Verdict, ...]
+    tallies: tuple[Tally, ...] = ()
+
+    def headline(self) -> str:
+        """Both counts: the claims that hold on replicate 0, and those reproduced."""
+        return headline(self.verdicts, self.tallies)
+
+
+def headline(verdicts: Sequence[Verdict], tallies: Sequence[Tally]) -> str:
+    """``"9 of 21 claims hold on replicate 0; 8 of 21 are reproduced (...)"``."""
+    holding = sum(v.status == HOLDS for v in verdicts)
+    replicates = tallies[0].replicates if tallies else 1
+    reproduced = sum(t.reproduced for t in tallies)
+    need = reproduced_at(replicates)
+    return (
+        f"{holding} of the {len(verdicts)} claims hold on replicate 0 (the paper's seed "
+        f"set); {reproduced} of {len(verdicts)} are reproduced: they hold in at least "
+        f"{need} of the {replicates} replicate{'' if replicates == 1 else 's'}"
+    )
 
 
 def load_cells(directory: str | Path) -> tuple[list[Cell], dict, dict[str, str], int]:
@@ -127,20 +149,51 @@ def _results_tables(cells: Sequence[Cell]) -> list[str]:
     return lines
 
 
-def _claims_table(verdicts: Sequence[Verdict]) -> list[str]:
+def _claims_table(verdicts: Sequence[Verdict], tallies: Sequence[Tally]) -> list[str]:
     marks = {HOLDS: "holds", FAILS: "**does not hold**", UNTESTED: "not tested"}
     lines = [
-        "| domain | measure | agent | paper | measured | verdict | why not |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "| domain | measure | agent | paper | measured (replicate 0) | replicate 0 | "
+        "replicates | why not (replicate 0) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
-    for v in verdicts:
+    for v, t in zip(verdicts, tallies, strict=True):
         c = v.claim
         measured = v.measured.replace("|", "/") or "–"
+        over = t.text() if t.reproduced else f"**{t.text()}**"
         lines.append(
             f"| {world_title(c.world)} | {c.measure} | {c.agent.capitalize()} | {c.paper} | "
-            f"{measured} | {marks[v.status]} | {v.why} |"
+            f"{measured} | {marks[v.status]} | {over} | {v.why} |"
         )
     return lines
+
+
+def _readings_lines(configs: dict) -> list[str]:
+    """SPEC section 5's readings of each world as this directory's results were made."""
+    from rhtn.worlds.readings import world_readings
+
+    lines = []
+    for world, (_, config) in configs.items():
+        readings = world_readings(world)
+        if not readings:
+            continue
+        parts = []
+        for name, reading in readings.items():
+            value = config.get(name, "not recorded")
+            mark = "" if value == reading.default else " (not SPEC v2's default)"
+            parts.append(f"`{name}={_setting_text(value)}`{mark}")
+        semantics = config.get("semantics", 1)
+        lines.append(
+            f"- {world_title(world)} readings of SPEC section 5 (worlds' semantics version "
+            f"{semantics}): {', '.join(parts)}"
+        )
+    return lines
+
+
+def _setting_text(value: object) -> str:
+    """A setting as ``--set`` takes it: ``true``/``false`` for flags."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
 
 
 def _configuration(
@@ -166,6 +219,7 @@ def _configuration(
             f"{{{', '.join(ps)}}}; {per_cell} episodes per agent and p; configuration hash "
             f"`{config_hash}`"
         )
+    lines += _readings_lines(configs)
     lines.append("")
     for world, (_, config) in configs.items():
         lines.append(f"<details><summary>{world_title(world)} configuration</summary>")
@@ -179,11 +233,30 @@ def _configuration(
     return lines
 
 
-def write_report(directory: str | Path) -> ReportFiles:
+def _replicates_line(directory: Path, meta: dict[str, str], replicates: int) -> str:
+    if replicates == 1:
+        return (
+            "- replicates: 1 (this directory holds no other seed set; `rhtn reproduce "
+            "--replicates R` adds them)"
+        )
+    base = meta.get("base_seed", "0")
+    last = int(base) + replicates - 1 if base.isdigit() else "?"
+    return (
+        f"- replicates: {replicates} independent seed sets, replicate r with base seed "
+        f"{base} + r ({base} to {last}); replicate 0 is this directory, the others are in "
+        f"`{directory / 'replicates'}`; the figures and tables show replicate 0"
+    )
+
+
+def write_report(directory: str | Path, replicates: int | None = None) -> ReportFiles:
     """Write ``REPORT.md``, ``summary.csv`` and the figures of ``directory``'s results.
 
+    ``replicates`` is how many replicate seed sets to test the claims on (default: every
+    one the directory holds, :func:`rhtn.lab.replicates.found_replicates`).
+
     Raises:
-        ResultsFileError: no usable results file in ``directory``.
+        ResultsFileError: no usable results file in ``directory``, or a replicate made
+            under another configuration than replicate 0.
     """
     from rhtn import __version__
 
@@ -192,8 +265,12 @@ def write_report(directory: str | Path) -> ReportFiles:
     figures = plot_figures(cells, directory / FIGURES_DIR)
     summary = write_summary_csv(cells, directory / SUMMARY_FILE)
     verdicts = check_claims(cells)
+    per_replicate = [verdicts, *replicate_verdicts(
+        directory, replicates, worlds={w: h for w, (h, _) in configs.items()}, first=1
+    )]
+    tallies = tally(per_replicate)
+    count = len(per_replicate)
     tested = [v for v in verdicts if v.status != UNTESTED]
-    holding = sum(v.status == HOLDS for v in verdicts)
 
     lines = [
         "# R-HTN reproduction report",
@@ -203,11 +280,17 @@ def write_report(directory: str | Path) -> ReportFiles:
         "",
         "## Configuration",
         "",
+        _replicates_line(directory, meta, count),
         *_configuration(directory, configs, meta, cells, episodes),
         "## The paper's claims against the measured values",
         "",
-        f"{holding} of the {len(tested)} claims tested hold "
-        f"({len(verdicts) - len(tested)} of {len(CLAIMS)} not tested on these results).",
+        f"**{headline(verdicts, tallies)}** ({len(verdicts) - len(tested)} of {len(CLAIMS)} "
+        "not tested on replicate 0).",
+        "",
+        f"Each claim is tested on each of the {count} replicate seed set"
+        f"{'' if count == 1 else 's'} on its own; it counts as reproduced when it holds in "
+        f"at least four fifths of them, rounded up ({reproduced_at(count)} of {count}). "
+        "Replicate 0 is the paper's own 100 episodes per point.",
         "",
         "How each claim is tested (fixed before any result was measured): a range holds "
         "when at every p the 95% confidence interval of the mean overlaps it; a bound "
@@ -218,7 +301,7 @@ def write_report(directory: str | Path) -> ReportFiles:
         'other agent; "about half of X" and "about X\'s" need the ratio of those '
         "means within a factor 1.25 of 0.5 or 1.",
         "",
-        *_claims_table(verdicts),
+        *_claims_table(verdicts, tallies),
         "",
         "## Figures",
         "",
@@ -245,7 +328,7 @@ def write_report(directory: str | Path) -> ReportFiles:
         lines += ["", *extra]
     report = directory / REPORT_FILE
     report.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
-    return ReportFiles(report, summary, tuple(figures), tuple(verdicts))
+    return ReportFiles(report, summary, tuple(figures), tuple(verdicts), tuple(tallies))
 
 
 __all__ = [
