@@ -22,7 +22,7 @@ MAX_GIF_PIXELS = 200_000_000
 #: The most episodes one sweep grid may hold (worlds x agents x p x episodes).
 MAX_SWEEP_EPISODES = 10_000_000
 #: The largest trace file ``rhtn replay`` and ``rhtn render --from-trace`` read, in bytes.
-MAX_TRACE_BYTES = 64 * 1024 * 1024
+MAX_TRACE_BYTES = 32 * 1024 * 1024
 #: The deepest nesting of lists and objects in one trace record.
 MAX_TRACE_DEPTH = 32
 #: The expansion budget of one :meth:`rhtn.rebel.agent.Agent.decide` unless given.

@@ -162,3 +162,35 @@ def test_the_energy_directive_is_an_oreschu_option(tmp_path, capsys):
                  "--out", str(tmp_path)]) == 0
     with ResultsStore.open(tmp_path) as store:
         assert store.world_configs()["oreschu"][1]["energy_directive"] is True
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["sweep", "--seed", "-1"], "--seed must be 0 or more, got -1"),
+        (["reproduce", "--seed", "-1"], "--seed must be 0 or more, got -1"),
+        (["sweep", "--ray-address", "127.0.0.1:1"], "--ray-address is for the ray backend"),
+        (["reproduce", "--ray-address", "auto"], "--ray-address is for the ray backend"),
+        (["sweep", "--world", "monster", "--agents", "adaptive", "--p", "0", "--episodes",
+          "1000000000"], "the sweep would hold 1,000,000,000 episodes"),
+    ],
+)
+def test_nonsense_sweep_options_exit_2_and_write_nothing(tmp_path, capsys, argv, message):
+    assert main([*argv, "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_zero_byte_results_file_is_refused_by_report_and_becomes_a_store_for_sweep(
+    tmp_path, capsys
+):
+    (tmp_path / "results.sqlite").write_bytes(b"")
+    for command in ("report", "plot"):
+        assert main([command, str(tmp_path)]) == 2
+        assert "is an empty database with no results" in capsys.readouterr().err
+    assert (tmp_path / "results.sqlite").read_bytes() == b""
+    sweep = ["sweep", "--world", "oreschu", "--agents", "adaptive", "--p", "0", "--episodes",
+             "1", "--backend", "serial", "--out", str(tmp_path)]
+    assert main(sweep) == 0
+    assert "1 run now" in capsys.readouterr().out

@@ -71,3 +71,36 @@ def test_serial_process_and_ray_sweeps_store_identical_rows(tmp_path):
     assert len(serial) == 16
     assert _rows(tmp_path / "process") == serial
     assert _rows(tmp_path / "ray") == serial
+
+
+class _Stop(Exception):
+    pass
+
+
+def _stop_at_once(world, agent, p, seed, **config):
+    raise _Stop
+
+
+def test_a_sweep_of_millions_of_episodes_holds_only_its_chunks_in_memory(tmp_path):
+    import tracemalloc
+
+    grid = Grid(("oreschu",), ("adaptive",), (0.0,), 3_000_000)
+    tracemalloc.start()
+    try:
+        with pytest.raises(_Stop):
+            run_sweep(grid, tmp_path, backend="serial", episode_fn=_stop_at_once)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    # The grid as a list of EpisodeSpec would take hundreds of MB; one chunk is tiny.
+    assert peak < 5_000_000
+    import sqlite3
+
+    with sqlite3.connect(tmp_path / "results.sqlite") as db:  # the failed chunk's claim
+        assert db.execute("SELECT COUNT(*) FROM episodes").fetchone()[0] == 0  # was released
+        assert db.execute("SELECT COUNT(*) FROM claims").fetchone()[0] == 0
+
+
+def test_the_specs_of_a_grid_are_produced_lazily():
+    specs = Grid(("oreschu",), ("adaptive",), (0.0,), 9_000_000).specs()
+    assert next(specs).episode == 0 and next(specs).episode == 1

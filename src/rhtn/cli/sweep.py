@@ -124,9 +124,10 @@ def describe(result: object) -> str:
     rate = (
         f", {result.ran / result.seconds:.0f} episodes/s" if result.ran and result.seconds else ""
     )
+    others = f", {result.by_others} by other sweeps sharing it" if result.by_others else ""
     return (
         f"{result.total} episodes in {result.path}: {result.ran} run now, "
-        f"{result.already_stored} already stored ({result.seconds:.1f} s{rate})"
+        f"{result.already_stored} already stored{others} ({result.seconds:.1f} s{rate})"
     )
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import sys
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from typing import Any
 
 from rhtn.errors import ConfigError
@@ -102,7 +102,7 @@ def chunked(specs: Sequence[EpisodeSpec], size: int) -> Iterator[list[EpisodeSpe
 
 
 def run_chunks(
-    chunks: Sequence[Sequence[EpisodeSpec]],
+    chunks: Iterable[Sequence[EpisodeSpec]],
     on_rows: RowsCallback,
     *,
     episode_fn: EpisodeFn,
@@ -113,6 +113,9 @@ def run_chunks(
     ray_address: str | None = None,
 ) -> None:
     """Run every chunk on ``backend`` and call ``on_rows`` with each chunk's rows as it ends.
+
+    ``chunks`` may be a lazy iterator: a chunk is taken from it only when a worker can
+    start on it.
 
     Chunks may finish in any order; ``on_rows`` runs in this process, one chunk at a time.
 
@@ -136,7 +139,7 @@ def run_chunks(
 
 
 def _run_process_pool(
-    chunks: Sequence[Sequence[EpisodeSpec]],
+    chunks: Iterable[Sequence[EpisodeSpec]],
     on_rows: RowsCallback,
     args: tuple[EpisodeFn, Mapping[str, str], Mapping[str, Mapping[str, Any]]],
     workers: int,
@@ -204,7 +207,7 @@ def _check_reachable(address: str, timeout: float = 5.0) -> None:
 
 
 def _run_ray(
-    chunks: Sequence[Sequence[EpisodeSpec]],
+    chunks: Iterable[Sequence[EpisodeSpec]],
     on_rows: RowsCallback,
     args: tuple[EpisodeFn, Mapping[str, str], Mapping[str, Mapping[str, Any]]],
     workers: int,

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from decimal import Decimal, InvalidOperation
 
 from rhtn.errors import ConfigError
+from rhtn.limits import MAX_SWEEP_EPISODES
 
 #: The worlds of the paper, in the order the report shows them.
 PAPER_WORLDS: tuple[str, ...] = ("oreschu", "monster")
@@ -204,6 +205,17 @@ class Grid:
             raise ConfigError(f"--episodes must be a whole number, got {self.episodes!r}")
         if self.episodes < 1:
             raise ConfigError(f"--episodes must be at least 1, got {self.episodes}")
+        if isinstance(self.base_seed, bool) or not isinstance(self.base_seed, int):
+            raise ConfigError(f"--seed must be a whole number, got {self.base_seed!r}")
+        if self.base_seed < 0:
+            raise ConfigError(f"--seed must be 0 or more, got {self.base_seed}")
+        if len(self) > MAX_SWEEP_EPISODES:
+            raise ConfigError(
+                f"the sweep would hold {len(self):,} episodes ({len(self.worlds)} worlds x "
+                f"{len(self.agents)} agents x {len(self.probabilities)} p x {self.episodes:,} "
+                f"episodes), more than the {MAX_SWEEP_EPISODES:,} one sweep may; split it "
+                f"into several sweeps into one --out"
+            )
 
     @property
     def p_keys(self) -> tuple[str, ...]:
@@ -214,13 +226,12 @@ class Grid:
         return len(self.worlds) * len(self.agents) * len(self.probabilities) * self.episodes
 
     def specs(self, worlds: Iterable[str] | None = None) -> Iterator[EpisodeSpec]:
-        """Every episode of the grid (or of the given worlds), world by world."""
+        """Every episode of the grid (or of the given worlds), world by world, lazily."""
         for world in self.worlds if worlds is None else worlds:
-            seeds = [world_seed(self.base_seed, world, k) for k in range(self.episodes)]
             for agent in self.agents:
                 for p in self.p_keys:
-                    for k, seed in enumerate(seeds):
-                        yield EpisodeSpec(world, agent, p, k, seed)
+                    for k in range(self.episodes):
+                        yield EpisodeSpec(world, agent, p, k, world_seed(self.base_seed, world, k))
 
 
 def paper_grid(base_seed: int = 0) -> Grid:

@@ -8,6 +8,16 @@ Tables:
 - ``worlds``: the configuration of each world swept into this file, as JSON, and its
   hash. A file holds one configuration per world; a sweep under another is refused.
 - ``meta``: the base seed, the schema version and the rhtn version that made the file.
+- ``claims``: the chunks of episodes that running sweeps have taken on, so that sweeps
+  sharing one file split the work instead of each running all of it (see
+  :meth:`ResultsStore.claim`). It holds no results and is left out of the schema version:
+  a file is usable with or without it, and it is empty when no sweep runs.
+
+Creating the file is race-free: sweeps started at once take SQLite's write lock in turn,
+and only the first one finds the file empty and makes its tables. A file of 0 bytes is an
+empty SQLite database: ``rhtn sweep`` makes it a results file (it holds nothing that
+could be lost), while readers (``rhtn report``, ``rhtn plot``) refuse it as "an empty
+database with no results".
 
 The file carries SQLite's ``application_id`` (``RHTN``) and ``user_version`` (the schema
 version), so a foreign database is told apart from an empty one before anything is
@@ -19,9 +29,14 @@ batch it had not committed, and the file stays consistent.
 from __future__ import annotations
 
 import json
+import os
+import socket
 import sqlite3
+import time
+import uuid
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -51,6 +66,68 @@ _SCHEMA: tuple[str, ...] = (
     f"PRIMARY KEY ({', '.join(_KEY_COLUMNS)})) WITHOUT ROWID",
 )
 _EXPECTED_TABLES = {"meta", "worlds", "episodes"}
+_CLAIMS_TABLE = (
+    "CREATE TABLE IF NOT EXISTS claims (world TEXT NOT NULL, config_hash TEXT NOT NULL, "
+    "agent TEXT NOT NULL, p TEXT NOT NULL, first INTEGER NOT NULL, stop INTEGER NOT NULL, "
+    "token TEXT NOT NULL, host TEXT NOT NULL, pid INTEGER NOT NULL, started TEXT NOT NULL, "
+    "claimed_at REAL NOT NULL, PRIMARY KEY (world, config_hash, agent, p, first))"
+)
+_OVERLAPPING = (
+    "world = ? AND config_hash = ? AND agent = ? AND p = ? AND first < ? AND stop > ?"
+)
+#: Seconds after which a claim left by a process on another host is taken over (its
+#: liveness cannot be checked from here); claims of this host's processes are taken
+#: over as soon as their process is gone.
+CLAIM_STALE_SECONDS = 3600.0
+
+
+@dataclass(frozen=True)
+class ClaimOwner:
+    """The sweep that holds claims: its host, process id and start time, and a token.
+
+    The start time tells a live process from a later one that reuses a dead one's id.
+    """
+
+    host: str
+    pid: int
+    started: str
+    token: str
+
+    @classmethod
+    def this_process(cls) -> ClaimOwner:
+        """A new owner for a sweep run by this process."""
+        pid = os.getpid()
+        return cls(socket.gethostname(), pid, _process_start(pid) or "", uuid.uuid4().hex)
+
+
+def _process_start(pid: int) -> str | None:
+    """The start time of process ``pid`` (Linux: /proc/PID/stat field 22), None if unknown.
+
+    Also None for a zombie: a killed process whose parent has not yet reaped it.
+    """
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as handle:
+            fields = handle.read().rpartition(")")[2].split()
+    except OSError:
+        return None
+    if not fields or fields[0] == "Z" or len(fields) < 20:
+        return None
+    return fields[19]
+
+
+def _claim_is_live(host: str, pid: int, started: str, claimed_at: float, now: float) -> bool:
+    """True while the process that made a claim may still be running it."""
+    if host != socket.gethostname():
+        return now - claimed_at < CLAIM_STALE_SECONDS
+    if os.path.isdir("/proc"):
+        return started != "" and _process_start(pid) == started
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 class ResultsFileError(RhtnError):
@@ -171,22 +248,27 @@ class ResultsStore:
             from rhtn import __version__
 
             try:
-                db.execute("PRAGMA journal_mode=WAL")
                 db.execute("BEGIN IMMEDIATE")
-                for statement in _SCHEMA:
-                    db.execute(statement)
-                db.executemany(
-                    "INSERT INTO meta (key, value) VALUES (?, ?)",
-                    [
-                        ("schema_version", str(SCHEMA_VERSION)),
-                        ("created_by", f"rhtn {__version__}"),
-                    ],
-                )
-                db.execute(f"PRAGMA application_id={APPLICATION_ID}")
-                db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+                # Another sweep may have made the file while this one waited for the lock.
+                made = db.execute("SELECT count(*) FROM sqlite_master").fetchone()[0] > 0
+                if not made:
+                    for statement in _SCHEMA:
+                        db.execute(statement)
+                    db.executemany(
+                        "INSERT INTO meta (key, value) VALUES (?, ?)",
+                        [
+                            ("schema_version", str(SCHEMA_VERSION)),
+                            ("created_by", f"rhtn {__version__}"),
+                        ],
+                    )
+                    db.execute(f"PRAGMA application_id={APPLICATION_ID}")
+                    db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
                 db.execute("COMMIT")
             except sqlite3.Error as err:
                 raise ResultsFileError(f"cannot create the results file {path}: {err}") from None
+            if made:  # then check it as any other file
+                ResultsStore._check_or_create(path, db, create)
+                return
         elif app_id != APPLICATION_ID:
             what = f"tables {', '.join(sorted(tables))}" if tables else "no tables"
             raise ResultsFileError(
@@ -218,6 +300,8 @@ class ResultsStore:
             db.execute("PRAGMA journal_mode=WAL")
             # FULL: a committed batch survives even a power cut, not only a SIGKILL.
             db.execute("PRAGMA synchronous=FULL")
+            if create:
+                db.execute(_CLAIMS_TABLE)
         except sqlite3.DatabaseError as err:
             raise ResultsFileError(f"{path} is damaged ({err}); it was left untouched") from None
 
@@ -347,11 +431,12 @@ class ResultsStore:
             )
         }
 
-    def write(self, rows: Sequence[Mapping[str, Any]]) -> int:
+    def write(self, rows: Sequence[Mapping[str, Any]], *, release: ClaimOwner | None = None) -> int:
         """Store ``rows`` (from :func:`episode_row`) in one transaction; returns how many were new.
 
         A row whose key is already stored is skipped: episodes are deterministic, so a
-        second computation of it is the same row.
+        second computation of it is the same row. With ``release``, the claim of that
+        owner holding the rows' first episode is dropped in the same transaction.
         """
         if not rows:
             return 0
@@ -363,7 +448,72 @@ class ResultsStore:
                 f"ON CONFLICT DO NOTHING",
                 [tuple(row[c] for c in _ROW_COLUMNS) for row in rows],
             )
-        return self._db.total_changes - before
+            written = self._db.total_changes - before
+            if release is not None:
+                head = rows[0]
+                db.execute(
+                    f"DELETE FROM claims WHERE token = ? AND {_OVERLAPPING}",
+                    (release.token, head["world"], head["config_hash"], head["agent"],
+                     head["p"], head["episode"] + 1, head["episode"]),
+                )
+        return written
+
+    # -- claims: sweeps sharing this file split its work ----------------------------
+
+    def claim(
+        self, world: str, config_hash: str, agent: str, p: str, first: int, stop: int,
+        owner: ClaimOwner,
+    ) -> set[int] | None:
+        """Claim episodes ``first`` to ``stop - 1`` of (world, agent, p) for ``owner``.
+
+        One transaction: claims over the range left by processes that are gone are taken
+        over, and the claim is made unless a live claim of another sweep overlaps it.
+        Returns the episodes of the range already stored (no claim is made when that is
+        all of them), or None when another sweep holds part of the range.
+        """
+        key = (world, config_hash, agent, p, stop, first)
+        now = time.time()
+        with self._transaction() as db:
+            for token, host, pid, started, claimed_at in db.execute(
+                f"SELECT token, host, pid, started, claimed_at FROM claims WHERE {_OVERLAPPING}",
+                key,
+            ).fetchall():
+                if token != owner.token and _claim_is_live(host, pid, started, claimed_at, now):
+                    return None
+            stored = {
+                episode
+                for (episode,) in db.execute(
+                    "SELECT episode FROM episodes WHERE world = ? AND agent = ? AND p = ? "
+                    "AND episode >= ? AND episode < ? AND config_hash = ?",
+                    (world, agent, p, first, stop, config_hash),
+                )
+            }
+            db.execute(f"DELETE FROM claims WHERE {_OVERLAPPING}", key)
+            if len(stored) < stop - first:
+                db.execute(
+                    "INSERT INTO claims (world, config_hash, agent, p, first, stop, token, "
+                    "host, pid, started, claimed_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                    (world, config_hash, agent, p, first, stop, owner.token, owner.host,
+                     owner.pid, owner.started, now),
+                )
+        return stored
+
+    def release_claims(self, owner: ClaimOwner) -> None:
+        """Drop every claim of ``owner`` (a sweep that ends, finished or not)."""
+        with self._transaction() as db:
+            db.execute("DELETE FROM claims WHERE token = ?", (owner.token,))
+
+    def count_stored(
+        self, world: str, config_hash: str, agents: Sequence[str], ps: Sequence[str],
+        episodes: int,
+    ) -> int:
+        """How many episodes of a grid's block of ``world`` are stored (for its progress)."""
+        marks = ", ".join("?" for _ in agents), ", ".join("?" for _ in ps)
+        return self._db.execute(
+            f"SELECT COUNT(*) FROM episodes WHERE world = ? AND config_hash = ? AND agent IN "
+            f"({marks[0]}) AND p IN ({marks[1]}) AND episode < ?",
+            (world, config_hash, *agents, *ps, episodes),
+        ).fetchone()[0]
 
     def count(self, world: str | None = None) -> int:
         """How many episodes are stored (in ``world``, if given)."""

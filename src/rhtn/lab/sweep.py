@@ -5,22 +5,35 @@ made under the same world configurations and base seed (refusing it otherwise, b
 writing anything), runs only the missing episodes on the chosen backend, and stores each
 finished chunk in one transaction. Running it again after a kill completes the grid; a
 wider grid adds only its new episodes.
+
+The grid is never built whole: chunks are cut lazily, one block of episodes of one
+(world, agent, p) at a time, so memory is bounded by the chunks in flight, not by the
+grid. Before it runs a chunk, a sweep claims it in the results file
+(:meth:`~rhtn.lab.store.ResultsStore.claim`): sweeps sharing one directory split the work,
+a chunk claimed by a live sweep is skipped and looked at again once the rest is done, and
+a chunk claimed by a process that died is taken over.
 """
 
 from __future__ import annotations
 
 import os
 import time
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
 from rhtn.errors import ConfigError
-from rhtn.lab.executors import BACKENDS, EpisodeFn, chunk_size, chunked, run_chunks
-from rhtn.lab.grid import Grid
+from rhtn.lab.executors import BACKENDS, EpisodeFn, chunk_size, run_chunks
+from rhtn.lab.grid import EpisodeSpec, Grid, world_seed
 from rhtn.lab.progress import progress_bar
-from rhtn.lab.store import ResultsStore
+from rhtn.lab.store import ClaimOwner, ResultsStore
+
+#: Seconds between two looks at chunks that other sweeps hold.
+CLAIM_POLL_SECONDS = 0.5
+
+# One block of episodes of one (world, agent, p): (world, agent, p, first, stop).
+_Block = tuple[str, str, str, int, int]
 
 
 @dataclass(frozen=True)
@@ -33,6 +46,8 @@ class SweepResult:
     already_stored: int
     ran: int
     seconds: float
+    by_others: int = 0
+    """Episodes of the grid that other sweeps sharing the file stored meanwhile."""
 
 
 #: Options of the agents rather than of the world: passed to the episode function beside
@@ -125,6 +140,11 @@ def run_sweep(
         raise ConfigError(f"--workers must be at least 1, got {workers}")
     if backend not in BACKENDS:
         raise ConfigError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+    if ray_address is not None and backend != "ray":
+        raise ConfigError(
+            f"--ray-address is for the ray backend, not {backend}: add --backend ray or "
+            f"leave --ray-address out"
+        )
     if chunk is not None:
         chunk_size(1, 1, chunk)  # validates it
     configs = world_configs(grid.worlds, overrides)
@@ -137,27 +157,90 @@ def run_sweep(
         store.bind_base_seed(grid.base_seed)
         for world, (config_hash, config) in configs.items():
             store.bind_world(world, config_hash, config)
-        stored: set[tuple[str, str, str, int]] = set()
-        for world, (config_hash, _) in configs.items():
-            stored |= store.stored_keys(world, config_hash)
-        missing = [spec for spec in grid.specs() if spec.key not in stored]
-        already = len(grid) - len(missing)
-        size = chunk_size(len(missing), workers, chunk)
+        hashes = {world: h for world, (h, _) in configs.items()}
+        already = _count_stored(store, grid, hashes)
+        size = min(chunk_size(len(grid) - already, workers, chunk), grid.episodes)
+        owner = ClaimOwner.this_process()
+        ran = 0
         with progress_bar(len(grid), already, stream=stream, desc="episodes") as bar:
 
             def on_rows(rows: list[dict[str, Any]]) -> None:
-                store.write(rows)
+                nonlocal ran
+                store.write(rows, release=owner)
+                ran += len(rows)
                 bar.update(len(rows))
 
-            run_chunks(
-                list(chunked(missing, size)),
-                on_rows,
-                episode_fn=episode_fn,
-                config_hashes={world: h for world, (h, _) in configs.items()},
-                overrides=overrides,
-                backend=backend,
-                workers=workers,
-                ray_address=ray_address,
-            )
+            def run(blocks: Iterator[_Block], held: list[_Block]) -> None:
+                run_chunks(
+                    _claimed_chunks(store, grid, hashes, owner, blocks, held),
+                    on_rows,
+                    episode_fn=episode_fn,
+                    config_hashes=hashes,
+                    overrides=overrides,
+                    backend=backend,
+                    workers=workers,
+                    ray_address=ray_address,
+                )
+
+            try:
+                held: list[_Block] = []
+                run(_blocks(grid, size), held)
+                # What other sweeps held: wait until each is stored or its sweep is gone.
+                while held:
+                    waiting: list[_Block] = []
+                    run(iter(held), waiting)
+                    if len(waiting) == len(held):
+                        time.sleep(CLAIM_POLL_SECONDS)
+                    held = waiting
+            finally:
+                store.release_claims(owner)
+        others = _count_stored(store, grid, hashes) - already - ran
         path = store.path
-    return SweepResult(path, len(grid), already, len(missing), time.perf_counter() - started)
+    return SweepResult(
+        path, len(grid), already, ran, time.perf_counter() - started, max(others, 0)
+    )
+
+
+def _count_stored(store: ResultsStore, grid: Grid, hashes: Mapping[str, str]) -> int:
+    """How many episodes of ``grid`` the store holds."""
+    return sum(
+        store.count_stored(world, hashes[world], grid.agents, grid.p_keys, grid.episodes)
+        for world in grid.worlds
+    )
+
+
+def _blocks(grid: Grid, size: int) -> Iterator[_Block]:
+    """The grid's episodes in blocks of at most ``size``, in grid order, one cell at a time."""
+    for world in grid.worlds:
+        for agent in grid.agents:
+            for p in grid.p_keys:
+                for first in range(0, grid.episodes, size):
+                    yield world, agent, p, first, min(first + size, grid.episodes)
+
+
+def _claimed_chunks(
+    store: ResultsStore,
+    grid: Grid,
+    hashes: Mapping[str, str],
+    owner: ClaimOwner,
+    blocks: Iterator[_Block],
+    held: list[_Block],
+) -> Iterator[list[EpisodeSpec]]:
+    """The episodes still missing of each block this sweep could claim, as one chunk each.
+
+    Blocks another live sweep holds are appended to ``held``; blocks fully stored are
+    skipped. A block is claimed only when its chunk is about to be run, so a sweep never
+    holds more than its chunks in flight.
+    """
+    for block in blocks:
+        world, agent, p, first, stop = block
+        stored = store.claim(world, hashes[world], agent, p, first, stop, owner)
+        if stored is None:
+            held.append(block)
+        elif len(stored) < stop - first:
+            yield [
+                EpisodeSpec(world, agent, p, k, world_seed(grid.base_seed, world, k))
+                for k in range(first, stop)
+                if k not in stored
+            ]
+
