@@ -260,9 +260,25 @@ def _normalised(result: Any, fn: Callable[..., Any], task: str) -> list[Task] | 
     if type(result) is list:
         for item in result:
             if type(item) is not tuple:
-                return to_tasks(result, _returned(fn, task))
+                return _with_multigoals(result, fn, task)
         return result
     return _unusual(result, fn, task)
+
+
+def _with_multigoals(result: list[Any], fn: Callable[..., Any], task: str) -> list[Task]:
+    """A method's list that holds more than tuples: multigoals wrapped (the usual case,
+    ``m_moveblocks``' ``[goal, multigoal]``) inline; anything else through :func:`to_tasks`,
+    whose error names the method.
+    """
+    out: list[Task] = []
+    for item in result:
+        if type(item) is tuple and item:
+            out.append(item)
+        elif type(item).__name__ == "Multigoal":  # is_multigoal, inline
+            out.append((MULTIGOAL, item))
+        else:
+            return to_tasks(result, _returned(fn, task))
+    return out
 
 
 def _unusual(result: Any, fn: Callable[..., Any], task: str) -> list[Task] | None:

@@ -51,9 +51,10 @@ def copy_state(state: Any) -> Any:
         elif kind is dict and atoms.issuperset(map(type, value.values())):
             # The usual state variable, a dict of atoms, inline: a third of the time of
             # going through _copy, which matters because every action pays for it.
-            done = memo.get(id(value))
+            key = id(value)
+            done = memo.get(key)
             if done is None:
-                done = memo[id(value)] = value.copy()
+                done = memo[key] = value.copy()
             target[name] = done
         else:
             target[name] = _copy(value, memo)

@@ -337,7 +337,8 @@ def _search(
                 nodes.append(node)
             new_cells = rest
             for sub in reversed(subtasks):
-                if not is_task(sub):
+                # is_task, inline: every subtask of every decomposition passes here.
+                if type(sub) is not tuple or not sub or type(sub[0]) is not str:
                     check_task(sub, f"the result of method {method.name!r} for {task!r}")
                 new_cells = (sub, node, new_cells)
             cells = new_cells
