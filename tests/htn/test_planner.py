@@ -296,3 +296,22 @@ def test_generator_alternatives_count_against_the_expansion_budget():
     with pytest.raises(rhtn.BudgetExceeded) as info:
         rhtn.find_plan(d, 0, [("t",)], max_expansions=100)
     assert info.value.budget == "max_expansions"
+
+
+def test_seek_first_action_backtracks_past_an_action_accept_refuses():
+    # Two ways to reach 2 from 0: "up" twice or "jump"; refusing "up" leaves the jump.
+    d = rhtn.Domain("hops")
+    d.add_action(lambda s: s + 1, name="up")
+    d.add_action(lambda s: s + 2, name="jump")
+    d.add_method("reach", lambda s, g: [("up",), ("up",)] if s < g else None, name="walk")
+    d.add_method("reach", lambda s, g: [("jump",)] if s < g else None, name="leap")
+    asked = []
+
+    def accept(action, projected, rest):
+        asked.append((action, projected, from_cells(rest)))
+        return action != ("up",)
+
+    found = seek_first_action(d, 0, to_cells([("reach", 2)]), accept=accept)
+    assert found is not None and found.action == ("jump",) and found.projected == 2
+    assert asked == [(("up",), 1, [("up",)]), (("jump",), 2, [])]
+    assert seek_first_action(d, 0, to_cells([("reach", 2)]), accept=lambda *a: False) is None

@@ -21,7 +21,7 @@ from __future__ import annotations
 import inspect
 import sys
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -32,6 +32,9 @@ from rhtn.limits import check_max_expansions, check_time_limit
 
 Cell = tuple[Task, Any, Any]
 """One cell of the task list: ``(task, parent_node, next_cell)``; ``None`` is the empty list."""
+
+Accept = Callable[[Task, Any, Any], bool]
+"""``accept(action, projected state, rest of the task list) -> bool`` (see seek_first_action)."""
 
 Node = tuple[Task, "str | None", Any, int]
 """A decomposition-tree node: ``(task, method name or None for an action, parent, serial)``."""
@@ -165,6 +168,7 @@ def seek_first_action(
     serial: int = 0,
     max_expansions: int | None = None,
     time_limit: float | None = None,
+    accept: Accept | None = None,
 ) -> FirstAction | None:
     """Decompose the linked task list ``cells`` until its first applicable action.
 
@@ -174,8 +178,14 @@ def seek_first_action(
     nothing (already achieved).
     ``serial`` stamps the tree nodes this call creates, so a caller can tell them apart
     from nodes made by earlier calls.
+    ``accept(action, projected, rest)``, if given, is asked about every applicable first
+    action with the state it leads to and the task list after it; False treats the
+    action as not applicable here, so the search backtracks (the next binding, the next
+    method) as it would for an inapplicable one. The generic plan repair
+    (:mod:`rhtn.rebel.plan_repair`) refuses unsafe actions this way.
     """
-    result = _search(domain, state, cells, True, max_expansions, time_limit, serial=serial)
+    result = _search(domain, state, cells, True, max_expansions, time_limit, serial=serial,
+                     accept=accept)
     if result is None:
         return None
     action, projected, rest, node, expansions = result
@@ -200,6 +210,7 @@ def _search(
     *,
     track_tree: bool = False,
     serial: int = 0,
+    accept: Accept | None = None,
 ) -> Any:
     actions = domain.actions
     methods = domain.methods
@@ -247,14 +258,16 @@ def _search(
                             f"for {task!r}; an action returns a new state (like the "
                             f"{state_type.__name__} it was given) or None when not applicable"
                         )
-                    if first_action_only:
+                    if not first_action_only:
+                        plan.append(task)
+                        if track_tree:
+                            nodes.append((task, None, parent, serial))
+                        state = new_state
+                        cells = rest
+                        continue
+                    if accept is None or accept(task, new_state, rest):
                         return task, new_state, rest, (task, None, parent, serial), expansions
-                    plan.append(task)
-                    if track_tree:
-                        nodes.append((task, None, parent, serial))
-                    state = new_state
-                    cells = rest
-                    continue
+                    # Refused by ``accept``: backtrack as if the action were not applicable.
                 resume = _backtrack(choices)
                 if resume is None:
                     return None
