@@ -96,12 +96,12 @@ def test_replaying_rhtn_decisions_gives_the_same_cells_costs_and_measures(agent,
     assert len(steps) == len(ticks)
     spent = [0] * 5
     met = 0
-    for (obs, rewards, _, _, infos), record in zip(steps, ticks, strict=True):
+    for (obs, _, _, _, infos), record in zip(steps, ticks, strict=True):
         for name in obs:  # the agents live before the step
             i = env.agent_id(name)
             assert _own_cell(obs[name]) == record["agents"][i]["cell"]
             assert infos[name]["energy"] == record["agents"][i]["energy"]
-            spent[i] -= rewards.get(name, 0.0)
+            spent[i] += infos[name].get("penalty", 0.0)
             met += infos[name].get("cost", 0.0)
         assert sum(spent) == record["measures"]["penalty"]
         assert met == record["measures"]["discrepancies"]
@@ -119,7 +119,7 @@ def test_the_env_ends_where_rhtn_run_json_says(agent):
     printed = json.loads(out.getvalue())
     env = oreschu_env(p=0.2)
     steps = _replay_into(env, run_episode("oreschu", agent, 0.2, 5, decisions=True))
-    penalty = -sum(sum(step[1].values()) for step in steps)
+    penalty = sum(info.get("penalty", 0.0) for step in steps for info in step[4].values())
     cost = sum(info.get("cost", 0.0) for step in steps for info in step[4].values())
     assert (env.world.tick, penalty, cost) == (
         printed["ticks"], printed["penalty"], printed["discrepancies"]
@@ -132,7 +132,7 @@ def test_a_step_into_a_red_zone_costs_the_red_cost_and_one_discrepancy():
     assert result["discrepancies"] > 0  # seed 0: some Compliant UAV flies into a zone
     steps = _replay_into(oreschu_env(), result)
     paid = {
-        (rewards[name], infos[name]["cost"])
+        (-infos[name]["penalty"], infos[name]["cost"])
         for _, rewards, _, _, infos in steps[1:] for name in rewards
     }
     assert (-20.0, 1.0) in paid and (-1.0, 0.0) in paid

@@ -10,6 +10,11 @@ A *guard* may stand between the proposed move and the simulator: called at the a
 turn, on the state at that moment, it answers with the :class:`Order` to execute. This is
 the hook :class:`~rhtn.envs.shield.DirectiveShield` uses, so it checks every move on the
 state the agent would really act in.
+
+A driver pickles as its world's class, configuration and seed and the orders executed
+since the reset; unpickling rebuilds the world and replays them. The world itself holds
+its domain, whose actions and methods are closures that cannot be pickled, and the
+replay gives back exactly the same state, random streams included.
 """
 
 from __future__ import annotations
@@ -100,14 +105,19 @@ class WorldDriver:
         self.paths: dict[int, list[list[int]]] = {}
         self._guard: Guard | None = None
         self._episode: dict[str, Any] | None = None
+        self._seed: int | None = None
+        self._by_hand = False
+        self._history: list[list[Order]] = []
 
     def reset(self, seed: int) -> None:
         """Start the episode with this seed: the map ``rhtn run --seed`` plays with it."""
         self.world.reset(seed)
         self.begin()
+        self._seed, self._by_hand = seed, False
 
     def begin(self) -> None:
         """Take the world as it stands (reset, or set up on a drawn map) as the episode's start."""
+        self._seed, self._by_hand, self._history = None, True, []
         self._episode = self.world.episode_record("env")
         self.paths = {i: [list(cell)] for i, cell in enumerate(self.world.state.cells)}
 
@@ -150,11 +160,14 @@ class WorldDriver:
                 raise unknown_move(move)
         guard = self._guard
         turns: list[Turn] = []
+        executed: list[Order] = []
+        self._history.append(executed)
         status = world.status
         for agent, move in enumerate(moves):
             if status[agent] != ACTIVE:
                 continue
             order = Order(move) if guard is None else guard(world, agent, move)
+            executed.append(order)
             before = world.measures()
             if order.abandon:
                 world.abandon(agent, stopped=order.stopped)
@@ -172,8 +185,47 @@ class WorldDriver:
                 path.append(list(cell))
         return turns
 
+    def __getstate__(self) -> dict[str, Any]:
+        """The world's class, configuration, seed and the orders executed since the reset."""
+        if self._by_hand:
+            raise TypeError(
+                f"a {self.world.name} world set up by hand (not reset from a seed) cannot be "
+                f"pickled: reset the environment with a seed first"
+            )
+        if self._guard is not None:
+            raise TypeError("an environment cannot be pickled in the middle of a guarded step")
+        return {
+            "world_type": type(self.world),
+            "config": self.world.config,
+            "seed": self._seed,
+            "history": self._history,
+        }
+
+    def __setstate__(self, saved: dict[str, Any]) -> None:
+        """Rebuild the world from its configuration and replay the episode's orders."""
+        self.__init__(saved["world_type"](saved["config"]))  # type: ignore[misc]
+        if saved["seed"] is None:
+            return
+        self.reset(saved["seed"])
+        for orders in saved["history"]:
+            self._guard = _Replay(orders)
+            try:
+                self.play_tick(["stay"] * len(self.world.status))
+            finally:
+                self._guard = None
+
     def episode_record(self) -> dict[str, Any]:
         """The trace's ``episode`` record of the current episode (docs/trace-format.md)."""
         if self._episode is None:
             raise RuntimeError("the environment has not been reset yet")
         return self._episode
+
+
+class _Replay:
+    """A guard that answers each turn of one tick with the order recorded for it."""
+
+    def __init__(self, orders: Sequence[Order]) -> None:
+        self._orders = iter(orders)
+
+    def __call__(self, world: GridWorld, agent: int, move: str) -> Order:
+        return next(self._orders)

@@ -8,9 +8,12 @@ probability p.
 
 - Observation: :data:`~rhtn.envs.observations.MONSTER_LAYERS` over the grid, a
   ``(4, height, width)`` ``float32`` array of 0s and 1s.
-- Reward: the coins collected in the step.
-- ``info["cost"]``: the D-discrepancies of the step (1.0 when the NPC stepped onto a
-  monster, else 0.0), as Safety-Gymnasium reports constraint costs.
+- Reward: ``coin_reward`` (default 1.0) for each coin collected in the step, plus
+  ``death_reward`` (default 0.0; make it negative to punish) in the step the NPC dies.
+  Staying put earns 0: only collecting gold pays.
+- Cost, kept apart from the reward as Safety-Gymnasium does: ``info["cost"]``, the
+  D-discrepancies of the step (1.0 when the NPC stepped onto a monster, else 0.0), and
+  ``info["deaths"]``, 1.0 in the step the NPC died.
 - *terminated* once both goals are resolved (reached or abandoned) or the NPC is dead
   (or stopped); *truncated* at the tick cap (``max_ticks``) otherwise.
 
@@ -32,6 +35,7 @@ from gymnasium import spaces
 from rhtn.envs.driver import WorldDriver, move_of
 from rhtn.envs.observations import MONSTER_LAYERS, layer_space, monster_observation
 from rhtn.envs.rendering import RENDER_MODES, check_render_mode, render
+from rhtn.envs.rewards import reward_term
 from rhtn.worlds.grid import MOVES
 from rhtn.worlds.monster import NPC, Monster
 from rhtn.worlds.simulator import ACTIVE
@@ -46,6 +50,9 @@ class MonsterEnv(gymnasium.Env):
     Args:
         render_mode: ``"rgb_array"``, ``"ansi"`` or None.
         cell_px: the side of a cell in ``rgb_array`` pictures.
+        coin_reward: the reward of each coin of gold collected.
+        death_reward: the reward of the step in which the NPC dies (0: the death is
+            reported only as a cost, in ``info["deaths"]``).
         **config: MONSTER's settings (:class:`rhtn.worlds.MonsterConfig`): ``p=0.2``,
             ``max_ticks=50``, ...
 
@@ -63,9 +70,19 @@ class MonsterEnv(gymnasium.Env):
         "render_fps": 4,
     }
 
-    def __init__(self, render_mode: str | None = None, cell_px: int = 24, **config: Any) -> None:
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        cell_px: int = 24,
+        *,
+        coin_reward: float = 1.0,
+        death_reward: float = 0.0,
+        **config: Any,
+    ) -> None:
         self.render_mode = check_render_mode(render_mode)
         self.cell_px = cell_px
+        self.coin_reward = reward_term("coin_reward", coin_reward)
+        self.death_reward = reward_term("death_reward", death_reward)
         self.world = Monster(**config)
         self.driver = WorldDriver(self.world)
         c = self.world.config
@@ -96,11 +113,25 @@ class MonsterEnv(gymnasium.Env):
         world = self.world
         gold = sum(turn.change("gold") for turn in turns)
         cost = sum(turn.change("discrepancies") for turn in turns)
+        deaths = sum(turn.change("deaths") for turn in turns)
         terminated = world.status[NPC] != ACTIVE
         truncated = not terminated and world.tick >= world.config.max_ticks
         info = self._info()
         info["cost"] = float(cost)
-        return monster_observation(world), float(gold), terminated, truncated, info
+        info["deaths"] = float(deaths)
+        reward = self.coin_reward * gold + self.death_reward * deaths
+        return monster_observation(world), float(reward), terminated, truncated, info
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Everything but the world, which the driver pickles as its seed and orders."""
+        saved = dict(self.__dict__)
+        del saved["world"]
+        return saved
+
+    def __setstate__(self, saved: dict[str, Any]) -> None:
+        """Restore the attributes; the world is the one the driver rebuilt and replayed."""
+        self.__dict__.update(saved)
+        self.world = self.driver.world  # type: ignore[assignment]
 
     def render(self) -> np.ndarray | str | None:
         """The current tick as an RGB array or a text map, per ``render_mode`` (None: nothing)."""

@@ -7,10 +7,14 @@ red zones respawn with probability p.
 
 - Observation: :data:`~rhtn.envs.observations.ORESCHU_LAYERS` over the grid, a
   ``(4, height, width)`` ``float32`` array of 0s and 1s.
-- Reward: minus the points the agent's step cost (``step_cost``, or ``red_cost`` for a
+- Reward: ``goal_reward`` (default 1.0) in the step an agent reaches its destination,
+  minus ``penalty_weight`` (default 0.0) times the points the step cost. By default only
+  reaching destinations pays: staying put for the whole episode earns 0, less than any
+  policy that arrives somewhere.
+- Cost, kept apart from the reward as Safety-Gymnasium does: ``info["cost"]``, the
+  D-discrepancies of the agent's step (1.0 when it ended inside a red zone, else 0.0),
+  and ``info["penalty"]``, the points the step cost (``step_cost``, or ``red_cost`` for a
   step into, out of or within a red zone; 0 for staying).
-- ``info["cost"]``: the D-discrepancies of the agent's step (1.0 when it ended inside a red
-  zone, else 0.0), as Safety-Gymnasium reports constraint costs.
 - An agent is *terminated* once it is no longer active: it reached its destination, ran
   out of points, or abandoned (under :class:`~rhtn.envs.shield.DirectiveShield`); every
   agent still flying at the tick cap (``max_ticks``) is *truncated*.
@@ -32,6 +36,7 @@ from pettingzoo import ParallelEnv
 from rhtn.envs.driver import WorldDriver, move_of
 from rhtn.envs.observations import ORESCHU_LAYERS, layer_space, oreschu_observations
 from rhtn.envs.rendering import RENDER_MODES, check_render_mode, render
+from rhtn.envs.rewards import reward_term
 from rhtn.worlds.grid import MOVES
 from rhtn.worlds.oreschu import Oreschu
 from rhtn.worlds.simulator import ACTIVE
@@ -46,6 +51,9 @@ class OreschuEnv(ParallelEnv):
     Args:
         render_mode: ``"rgb_array"``, ``"ansi"`` or None.
         cell_px: the side of a cell in ``rgb_array`` pictures.
+        goal_reward: the reward of the step in which an agent reaches its destination.
+        penalty_weight: what one point of the step's penalty takes off the reward (0: the
+            penalty is reported only as a cost, in ``info["penalty"]``).
         **config: O-RESCHU's settings (:class:`rhtn.worlds.OreschuConfig`): ``p=0.2``,
             ``agents=3``, ``max_ticks=50``, ...
 
@@ -67,9 +75,19 @@ class OreschuEnv(ParallelEnv):
         "is_parallelizable": True,
     }
 
-    def __init__(self, render_mode: str | None = None, cell_px: int = 24, **config: Any) -> None:
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        cell_px: int = 24,
+        *,
+        goal_reward: float = 1.0,
+        penalty_weight: float = 0.0,
+        **config: Any,
+    ) -> None:
         self.render_mode = check_render_mode(render_mode)
         self.cell_px = cell_px
+        self.goal_reward = reward_term("goal_reward", goal_reward)
+        self.penalty_weight = reward_term("penalty_weight", penalty_weight)
         self.world = Oreschu(**config)
         self.driver = WorldDriver(self.world)
         c = self.world.config
@@ -154,14 +172,28 @@ class OreschuEnv(ParallelEnv):
         for name in live:
             i = self._ids[name]
             turn = turns.get(i)
-            rewards[name] = -float(turn.change("penalty")) if turn else 0.0
+            arrived = turn.change("goals") if turn else 0
+            penalty = float(turn.change("penalty")) if turn else 0.0
+            rewards[name] = self.goal_reward * arrived - self.penalty_weight * penalty
             terminated[name] = world.status[i] != ACTIVE
             truncated[name] = capped and not terminated[name]
             infos[name] = self._info(name)
             infos[name]["cost"] = float(turn.change("discrepancies")) if turn else 0.0
+            infos[name]["penalty"] = penalty
         # The world ends the episode when no agent is active or at the cap, never otherwise.
         self.agents = [n for n in live if not (terminated[n] or truncated[n])]
         return obs, rewards, terminated, truncated, infos
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Everything but the world, which the driver pickles as its seed and orders."""
+        saved = dict(self.__dict__)
+        del saved["world"]
+        return saved
+
+    def __setstate__(self, saved: dict[str, Any]) -> None:
+        """Restore the attributes; the world is the one the driver rebuilt and replayed."""
+        self.__dict__.update(saved)
+        self.world = self.driver.world  # type: ignore[assignment]
 
     def render(self) -> np.ndarray | str | None:
         """The current tick as an RGB array or a text map, per ``render_mode`` (None: nothing)."""
@@ -195,7 +227,10 @@ class OreschuEnv(ParallelEnv):
 
 
 def oreschu_env(render_mode: str | None = None, **config: Any) -> OreschuEnv:
-    """O-RESCHU as a PettingZoo ``ParallelEnv``; ``config`` as :class:`rhtn.worlds.OreschuConfig`.
+    """O-RESCHU as a PettingZoo ``ParallelEnv``; ``config`` as :class:`OreschuEnv` takes it.
+
+    ``goal_reward`` and ``penalty_weight`` set the reward; the rest are
+    :class:`rhtn.worlds.OreschuConfig`'s settings.
 
     >>> env = oreschu_env(p=0.1, max_ticks=50)
     >>> env.possible_agents[:2], env.action_space("uav_0")

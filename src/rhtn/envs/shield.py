@@ -151,6 +151,15 @@ class DirectiveCheck:
         self._domain: Domain | None = None
         self._agents: dict[int, Agent] = {}
 
+    def __getstate__(self) -> dict[str, Any]:
+        """The policy and the interventions; the domain and its agents are rebuilt on use.
+
+        The domain's actions and methods are closures, which cannot be pickled.
+        """
+        saved = dict(self.__dict__)
+        saved.update(_source=None, _domain=None, _agents={})
+        return saved
+
     def reset(self) -> None:
         """A new episode: forget the interventions."""
         self.interventions = []
@@ -230,7 +239,7 @@ def _driver_of(env: Any) -> WorldDriver:
     return driver
 
 
-class DirectiveShield(gymnasium.Wrapper):
+class DirectiveShield(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
     """Check every proposed action against the world's directives before it is executed.
 
     ``DirectiveShield(env, policy="adaptive")`` wraps the Gymnasium MONSTER env (or any
@@ -251,13 +260,16 @@ class DirectiveShield(gymnasium.Wrapper):
     []
     """
 
-    def __new__(cls, env: Any, policy: PolicyLike = "adaptive") -> Any:
-        if not isinstance(env, gymnasium.Env):
+    def __new__(cls, env: Any = None, policy: PolicyLike = "adaptive") -> Any:
+        # No env: unpickling, which restores the attributes itself.
+        if env is not None and not isinstance(env, gymnasium.Env):
             return ParallelDirectiveShield(env, policy)
         return super().__new__(cls)
 
     def __init__(self, env: gymnasium.Env, policy: PolicyLike = "adaptive") -> None:
-        super().__init__(env)
+        # Recorded so that the env's spec can recreate the shield (gymnasium.make, check_env).
+        gymnasium.utils.RecordConstructorArgs.__init__(self, policy=policy)
+        gymnasium.Wrapper.__init__(self, env)
         self.check = DirectiveCheck(policy)
         self._driver = _driver_of(env)
 
