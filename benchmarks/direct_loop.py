@@ -23,9 +23,8 @@ import argparse
 import time
 from typing import Any
 
-from rhtn.worlds.config import make_config
 from rhtn.worlds.readings import ALTERNATE, HORIZONTAL, LARGER, TIE_STEPS, VERTICAL, world_readings
-from rhtn.worlds.registry import world_named
+from rhtn.worlds.registry import make_config, world_named
 from rhtn.worlds.simulator import ACTIVE
 
 AGENTS = ("compliant", "nonadaptive", "adaptive")

@@ -68,3 +68,8 @@ class HDDLError(RhtnError, ValueError):
             if column:
                 place += f":{column}"
         super().__init__(f"{place}: {reason}" if place else reason)
+
+
+class PluginError(RhtnError):
+    """A world or variant plugin (an entry point of ``rhtn.worlds`` or ``rhtn.variants``)
+    that cannot be loaded, or gives something that is not a world or a variant."""

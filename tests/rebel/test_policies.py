@@ -3,11 +3,11 @@
 import pytest
 
 import rhtn
-from rhtn.rebel.policies import POLICIES, policy_named
+from rhtn.rebel.policies import PAPER_POLICIES, policy_named
 
 
 def test_built_in_policies_by_name():
-    assert [type(policy_named(n)) for n in POLICIES] == [
+    assert [type(policy_named(p.name)) for p in PAPER_POLICIES] == [
         rhtn.Compliant, rhtn.Nonadaptive, rhtn.Adaptive,
     ]
 

@@ -6,7 +6,7 @@ import pytest
 
 from rhtn.errors import ConfigError
 from rhtn.worlds import MonsterConfig, OreschuConfig, make_config
-from rhtn.worlds.config import gap_setting, settings_from_text
+from rhtn.worlds.registry import gap_setting, settings_from_text
 
 
 def test_oreschu_defaults_are_spec_section_2():

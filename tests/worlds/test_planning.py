@@ -11,7 +11,7 @@ from rhtn.worlds.planning import (
     route_is_clear,
     safe_distances,
 )
-from rhtn.worlds.variants import PlanAdaptive, strategy_of
+from rhtn.worlds.variants import choose
 
 # Agent 0 stands in a pocket of 1 x 1 zones touching each other (gap 0); pink is below
 # the pocket's floor. Down is blocked; up is the only safe move, and from there reach
@@ -76,7 +76,8 @@ STRAIGHT_BELOW = """
 
 def test_behind_a_zone_the_plan_takes_the_first_move_of_a_shortest_path_and_hands_back():
     world = from_ascii("oreschu", STRAIGHT_BELOW, **V1, energy=6)
-    agent = Agent(world.domain_for(strategy_of(PlanAdaptive())), PlanAdaptive(), name=0,
+    plan = choose("adaptive-plan")
+    agent = Agent(world.domain_for(plan.strategy), plan.policy, name=0,
                   tasks=[("reach", 0, 0)])
     decision = agent.decide(world.state, tick=1)
     assert decision.action == ("left", 0)

@@ -7,8 +7,8 @@ import pytest
 from rhtn import find_plan
 from rhtn.errors import ConfigError
 from rhtn.worlds import Monster, Oreschu, from_ascii, play
-from rhtn.worlds.config import make_config, settings_from_text
 from rhtn.worlds.readings import READINGS, reading_named, v1_settings, world_readings
+from rhtn.worlds.registry import make_config, settings_from_text
 
 # The agent stands left of a zone, its destination straight beyond it on the same row.
 BESIDE = """

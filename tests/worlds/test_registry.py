@@ -12,9 +12,23 @@ def test_both_worlds_are_registered_read_only():
     assert list(WORLDS) == ["oreschu", "monster"]
     assert WORLDS["oreschu"].simulator is Oreschu and WORLDS["oreschu"].config is OreschuConfig
     assert WORLDS["monster"].simulator is Monster and WORLDS["monster"].config is MonsterConfig
-    assert WORLDS["monster"].measures == ("goals", "discrepancies", "gold", "deaths")
+    assert WORLDS["monster"].measure_keys == ("goals", "gold", "deaths", "discrepancies")
     with pytest.raises(TypeError):
         WORLDS["mars"] = WORLDS["oreschu"]  # type: ignore[index]
+
+
+def test_labels_titles_and_bounds_come_from_the_entry():
+    oreschu, monster = WORLDS["oreschu"], WORLDS["monster"]
+    assert (oreschu.title, monster.title) == ("O-RESCHU", "MONSTER")
+    assert oreschu.label("goals") == "goals achieved per episode (of 5)"
+    assert monster.label("gold") == "gold collected per episode (of 35)"
+    assert monster.label("deaths") == "NPC deaths per episode"
+    assert monster.measure("gold").bound_of(MonsterConfig(coins=2)) == 14
+    assert oreschu.layer_names == ("own", "others", "red_zones", "destination")
+    assert monster.layer_names == ("npc", "monsters", "goal", "gold")
+    with pytest.raises(ConfigError, match="world oreschu has no measure 'gold'; its measures: "
+                                          "goals, penalty, discrepancies"):
+        oreschu.measure("gold")
 
 
 def test_each_world_builds_its_own_domain_with_one_directive():

@@ -4,16 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from rhtn import Adaptive, ConfigError
+from rhtn import Adaptive, ConfigError, Nonadaptive
 from rhtn.worlds import from_ascii, play, run_episode
-from rhtn.worlds.variants import (
-    CAREFUL,
-    VARIANTS,
-    PatientAdaptive,
-    PlanAdaptive,
-    strategy_of,
-    variant_named,
-)
+from rhtn.worlds.strategies import GreedyRepair, PlanRepair, WaitRepair
+from rhtn.worlds.variants import CAREFUL, EXTENDED, VARIANTS, choose, variant_named
 
 
 def test_every_variant_is_known_by_name_and_plays_an_episode():
@@ -36,11 +30,23 @@ def test_an_unknown_variant_and_a_misplaced_patience_are_refused():
         variant_named("adaptive-wait", patience=-1)
 
 
-def test_a_variant_names_its_repair_and_a_patient_one_its_bound():
-    assert strategy_of(Adaptive()).repair == "greedy"
-    assert strategy_of(PlanAdaptive(), lookahead=3).lookahead == 3
-    assert strategy_of(variant_named("adaptive-wait", patience=7)).patience == 7
-    assert PatientAdaptive(7) == PatientAdaptive(7) != PatientAdaptive(8)
+def test_a_variant_holds_its_policy_and_repair_as_objects():
+    assert CAREFUL == ("nonadaptive", "adaptive", "adaptive-plan", "adaptive-wait")
+    assert EXTENDED == ("adaptive-plan", "adaptive-wait")
+    assert variant_named("adaptive-plan").repair == PlanRepair()
+    assert variant_named("adaptive-wait", patience=7).repair == WaitRepair(7) != WaitRepair(8)
+    assert variant_named("adaptive-wait", patience=7).policy is Adaptive
+
+
+def test_an_agent_argument_is_a_name_a_policy_class_or_a_policy():
+    chosen = choose("adaptive-plan", lookahead=3)
+    assert (chosen.name, chosen.policy, chosen.strategy.repair, chosen.strategy.lookahead) == (
+        "adaptive-plan", Adaptive(), PlanRepair(), 3)
+    assert choose(Nonadaptive).policy == Nonadaptive() == choose(Nonadaptive()).policy
+    assert choose(Adaptive()).strategy.repair == GreedyRepair()
+    with pytest.raises(ConfigError, match=r"a policy is a name \(compliant, .*\), a Policy "
+                                          r"subclass or a Policy instance, not 3"):
+        choose(3)  # type: ignore[arg-type]
 
 
 def test_lookahead_below_one_is_refused_before_the_episode_starts():

@@ -106,7 +106,7 @@ def _episode(args: argparse.Namespace) -> EpisodeTrace:
         raise ConfigError("give a WORLD to play (oreschu or monster) or --from-trace TRACE")
     from rhtn.limits import check_image_size
     from rhtn.worlds import run_episode
-    from rhtn.worlds.config import make_config, settings_from_text
+    from rhtn.worlds.registry import make_config, settings_from_text
 
     settings = settings_from_text(args.world, args.set)  # the parser rhtn run uses
     if "p" in settings:

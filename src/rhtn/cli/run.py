@@ -1,4 +1,4 @@
-"""``rhtn run``: play one episode of O-RESCHU or MONSTER and print its measures.
+"""``rhtn run``: play one episode of a world (O-RESCHU, MONSTER, a plugin's) and print its measures.
 
     rhtn run oreschu --agent adaptive --p 0.2 --seed 7
     rhtn run monster --agent compliant --seed 3 --json --trace episode.jsonl
@@ -13,20 +13,20 @@ import json
 from pathlib import Path
 from typing import Any
 
-from rhtn.cli.options import add_beyond_paper_options
+from rhtn.cli.options import add_beyond_paper_options, beyond_paper_options
 from rhtn.errors import ConfigError, RhtnError
 
 HELP = "Play one episode of a world with an agent variant and print its measures."
 
-WORLD_NAMES = ("oreschu", "monster")
-AGENT_NAMES = ("compliant", "nonadaptive", "adaptive", "adaptive-plan", "adaptive-wait")
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Declare ``rhtn run``'s arguments."""
-    parser.add_argument("world", choices=WORLD_NAMES, help="the task domain")
+    """Declare ``rhtn run``'s arguments: the worlds and variants are the registries'."""
+    from rhtn.worlds.registry import WORLDS
+    from rhtn.worlds.variants import VARIANTS
+
+    parser.add_argument("world", choices=tuple(WORLDS), help="the task domain")
     parser.add_argument(
-        "--agent", default="adaptive", choices=AGENT_NAMES, help="the agent variant"
+        "--agent", default="adaptive", choices=tuple(VARIANTS), help="the agent variant"
     )
     add_beyond_paper_options(parser)
     parser.add_argument(
@@ -56,18 +56,18 @@ def main(args: argparse.Namespace) -> int:
     """Run the episode; print the measures as a table or JSON."""
     from rhtn.rebel.trace import TraceWriter
     from rhtn.worlds.ascii import legend, render
-    from rhtn.worlds.config import settings_from_text
     from rhtn.worlds.episode import Episode
+    from rhtn.worlds.registry import settings_from_text
 
     if args.trace and args.replay and Path(args.trace).resolve() == Path(args.replay).resolve():
         raise ConfigError(f"--trace and --replay name the same file {args.trace}")
     settings = settings_from_text(args.world, args.set)
     if "p" in settings:
         raise ConfigError("--set p=...: give the respawn probability with --p")
-    settings.update(option_settings(args.world, args.wind, args.energy_directive))
+    options = beyond_paper_options(args.world, args, settings)
     episode = Episode(
-        args.world, args.agent, args.p, args.seed, lookahead=args.lookahead,
-        patience=args.patience, gap=args.gap, record=args.replay is not None, **settings,
+        args.world, args.agent, args.p, args.seed, patience=args.patience,
+        record=args.replay is not None, **settings, **options,
     )
 
     def draw(world: Any) -> None:
@@ -96,18 +96,6 @@ def main(args: argparse.Namespace) -> int:
     return 0
 
 
-def option_settings(world: str, wind: float | None, energy_directive: bool) -> dict[str, Any]:
-    """The world settings of ``--wind`` and ``--energy-directive`` (none when not given)."""
-    settings: dict[str, Any] = {}
-    if wind is not None:
-        settings["wind"] = wind
-    if energy_directive:
-        if world != "oreschu":
-            raise ConfigError("--energy-directive is an O-RESCHU option (points are its fuel)")
-        settings["energy_directive"] = True
-    return settings
-
-
 def _write_replay(records: list[dict[str, Any]], path: str) -> None:
     try:
         from rhtn.viz.replay import write_replay
@@ -121,11 +109,11 @@ def _write_replay(records: list[dict[str, Any]], path: str) -> None:
 
 def _table(result: dict[str, Any], episode: Any) -> str:
     """The measures as a small aligned table, with each measure's bound where it has one."""
+    from rhtn.worlds.registry import world_named
+
     world = episode.world
-    config = world.config
-    bounds = {"goals": len(world.state.cells) if world.name == "oreschu" else config.goals}
-    if world.name == "monster":
-        bounds.update(gold=config.gold_cells * config.coins, deaths=1)
+    measures = world_named(world.name).measures
+    bounds = {m.key: m.bound_of(world.config) for m in measures if m.bound is not None}
     head = (
         f"{result['domain']}, {result['agent']} agent, p {result['p']:g}, seed {result['seed']}"
     )

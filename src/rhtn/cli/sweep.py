@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 
-from rhtn.cli.options import add_beyond_paper_options
+from rhtn.cli.options import add_beyond_paper_options, beyond_paper_options
 from rhtn.errors import ConfigError
 from rhtn.lab.executors import BACKENDS
 
@@ -64,7 +64,7 @@ def set_overrides(worlds: tuple[str, ...], items: list[str]) -> dict[str, dict[s
 
     An item no world of the run has is refused, naming the worlds; so is ``p`` (swept).
     """
-    from rhtn.worlds.config import CONFIGS, settings_from_text
+    from rhtn.worlds.registry import WORLDS, settings_from_text
 
     out: dict[str, dict[str, object]] = {world: {} for world in worlds}
     for item in items:
@@ -72,7 +72,7 @@ def set_overrides(worlds: tuple[str, ...], items: list[str]) -> dict[str, dict[s
         key = key.strip()
         if key == "p":
             raise ConfigError("--set p=...: p is swept, give it with --p")
-        targets = [w for w in worlds if key in CONFIGS[w].field_names()]
+        targets = [w for w in worlds if key in WORLDS.named(w).config.field_names()]
         if not sep or not key or not targets:
             if sep and key:
                 raise ConfigError(
@@ -86,17 +86,21 @@ def set_overrides(worlds: tuple[str, ...], items: list[str]) -> dict[str, dict[s
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """The options of ``rhtn sweep``."""
+    """The options of ``rhtn sweep``: the worlds and variants named are the registries'."""
+    from rhtn.lab.grid import PAPER_AGENTS
+    from rhtn.worlds.registry import WORLDS
+    from rhtn.worlds.variants import VARIANTS
+
     parser.add_argument(
         "--world",
         default="all",
-        help="oreschu, monster, a comma-separated list, or all (default)",
+        help=f"{', '.join(WORLDS)}, a comma-separated list, or all (default)",
     )
     parser.add_argument(
         "--agents",
-        default="compliant,nonadaptive,adaptive",
-        help="comma-separated agent variants: compliant, nonadaptive, adaptive, "
-        "adaptive-plan, adaptive-wait (default: the paper's three)",
+        default=",".join(PAPER_AGENTS),
+        help=f"comma-separated agent variants: {', '.join(VARIANTS)} (default: the paper's "
+        f"three)",
     )
     add_beyond_paper_options(parser)
     add_set_argument(parser)
@@ -131,29 +135,6 @@ def describe(result: object) -> str:
     )
 
 
-def option_overrides(world: str, args: argparse.Namespace) -> dict[str, object]:
-    """The episode keywords of ``--lookahead``, ``--wind``, ``--gap`` and
-    ``--energy-directive`` for ``world``.
-
-    Only options that differ from the paper's are passed, so a sweep without them keeps
-    the paper's configuration hash and can resume into the same results directory.
-    """
-    from rhtn.worlds.config import gap_setting
-
-    options: dict[str, object] = {}
-    if args.lookahead != 1:
-        options["lookahead"] = args.lookahead
-    if args.wind:
-        options["wind"] = args.wind
-    if args.gap is not None:
-        options.update(gap_setting(world, args.gap))
-    if args.energy_directive:
-        if world != "oreschu":
-            raise ConfigError("--energy-directive is an O-RESCHU option: add --world oreschu")
-        options["energy_directive"] = True
-    return options
-
-
 def main(args: argparse.Namespace) -> int:
     """Run the sweep; returns 0."""
     from rhtn.lab.grid import Grid, parse_agents, parse_probabilities, parse_worlds
@@ -174,7 +155,7 @@ def main(args: argparse.Namespace) -> int:
         workers=args.workers,
         ray_address=args.ray_address,
         chunk=args.chunk,
-        overrides={world: {**option_overrides(world, args), **sets[world]}
+        overrides={world: {**beyond_paper_options(world, args, sets[world]), **sets[world]}
                    for world in grid.worlds},
     )
     print(describe(result))

@@ -40,8 +40,10 @@ from rhtn.htn.domain import Domain
 from rhtn.rebel import decision as _decision
 from rhtn.rebel.agent import Agent
 from rhtn.rebel.decision import ABANDONED, ACTED, Decision
-from rhtn.rebel.policies import Policy, PolicyLike, as_policy
+from rhtn.rebel.policies import Policy, PolicyLike
 from rhtn.worlds.simulator import GridWorld
+from rhtn.worlds.strategies import Strategy
+from rhtn.worlds.variants import choose
 
 REPAIRED = _decision.REPAIRED
 """An intervention that replaced the proposed move by the repair's."""
@@ -90,15 +92,17 @@ class Intervention:
         }
 
 
-def shield_policy(policy: PolicyLike) -> Policy:
-    """The policy a shield applies: adaptive, nonadaptive, or a Policy that heeds directives."""
-    chosen = as_policy(policy)
-    if not chosen.heeds_directives:
+def shield_policy(policy: PolicyLike) -> tuple[Policy, Strategy]:
+    """The policy a shield applies and its repair strategy: a careful variant by name
+    (:data:`rhtn.worlds.variants.VARIANTS`: ``"adaptive"``, ``"nonadaptive"``,
+    ``"adaptive-plan"``, ...), or a Policy class or object that heeds directives."""
+    chosen = choose(policy)
+    if not chosen.policy.heeds_directives:
         raise ConfigError(
             f"a shield with the {chosen.name} policy would let every action through; "
             f"choose 'adaptive' or 'nonadaptive'"
         )
-    return chosen
+    return chosen.policy, chosen.strategy
 
 
 def shield_domain(domain: Domain) -> Domain:
@@ -144,7 +148,7 @@ class DirectiveCheck:
     """
 
     def __init__(self, policy: PolicyLike) -> None:
-        self.policy = shield_policy(policy)
+        self.policy, self.strategy = shield_policy(policy)
         self.interventions: list[Intervention] = []
         self.step_interventions: list[Intervention] = []
         self._source: Domain | None = None
@@ -170,10 +174,11 @@ class DirectiveCheck:
         self.step_interventions = []
 
     def domain_of(self, world: GridWorld) -> Domain:
-        """The shield's view of ``world``'s domain (built once per domain)."""
-        if self._source is not world.domain or self._domain is None:
-            self._source = world.domain
-            self._domain = shield_domain(world.domain)
+        """The shield's view of ``world``'s domain for its variant's repair (built once)."""
+        source = world.domain_for(self.strategy)
+        if self._source is not source or self._domain is None:
+            self._source = source
+            self._domain = shield_domain(source)
             self._agents = {}
         return self._domain
 

@@ -37,12 +37,19 @@ _MARKERS = {"compliant": "o", "nonadaptive": "s", "adaptive": "^", "adaptive-pla
 # is drawn dashed and on top, so both stay visible.
 _STYLES = {"nonadaptive": "--"}
 _ON_TOP = {"nonadaptive": 3}
-_WHAT_RESPAWNS = {"oreschu": "red zones", "monster": "monsters"}
 
 
 def figure_name(world: str, measure: str) -> str:
     """The file name of the figure of ``measure`` in ``world``, e.g. ``oreschu_goals.png``."""
     return f"{world}_{measure}.png"
+
+
+def _what_respawns(world: str) -> str:
+    """``"red zones"``: the hazards of ``world``, plural ("obstacles" for an unknown world)."""
+    from rhtn.worlds.registry import WORLDS
+
+    info = WORLDS.get(world)
+    return "obstacles" if info is None else f"{info.hazard_kind}s"
 
 
 def _agent_order(agents: set[str]) -> list[str]:
@@ -54,7 +61,7 @@ def plot_figures(cells: Sequence[Cell], out_dir: str | Path, subtitle: str = "")
     """Draw one PNG per (world, measure) present in ``cells`` into ``out_dir``.
 
     Returns the paths written, in the paper's order (world by world, measures in the
-    order of :data:`rhtn.lab.measures.WORLD_MEASURES`). ``subtitle`` (e.g. ``"wind q =
+    order of :func:`rhtn.lab.measures.measures_of`). ``subtitle`` (e.g. ``"wind q =
     0.1"``) is added to every title, for figures of a configuration beyond the paper's.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -96,7 +103,7 @@ def plot_figures(cells: Sequence[Cell], out_dir: str | Path, subtitle: str = "")
                         alpha=0.18,
                         linewidth=0,
                     )
-            respawning = _WHAT_RESPAWNS.get(world, "obstacles")
+            respawning = _what_respawns(world)
             axes.set_xlabel(f"respawn probability p of the {respawning} (per tick)")
             axes.set_ylabel(measure_label(world, measure))
             where = f", {subtitle}" if subtitle else ""

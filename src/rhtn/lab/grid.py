@@ -22,11 +22,12 @@ from decimal import Decimal, InvalidOperation
 
 from rhtn.errors import ConfigError
 from rhtn.limits import MAX_SWEEP_EPISODES
+from rhtn.rebel.policies import PAPER_POLICIES
 
 #: The worlds of the paper, in the order the report shows them.
 PAPER_WORLDS: tuple[str, ...] = ("oreschu", "monster")
 #: The agent variants of the paper, in the order the figures list them.
-PAPER_AGENTS: tuple[str, ...] = ("compliant", "nonadaptive", "adaptive")
+PAPER_AGENTS: tuple[str, ...] = tuple(policy.name for policy in PAPER_POLICIES)
 #: The respawn probabilities of the paper: 0, 0.05, ..., 0.5.
 PAPER_PROBABILITIES: tuple[float, ...] = tuple(float(Decimal(i) / 20) for i in range(11))
 #: Episodes per (world, agent, p) in the paper.
@@ -129,8 +130,7 @@ def _names(text: str, what: str, flag: str, known: Sequence[str]) -> tuple[str, 
 
 
 def parse_agents(text: str) -> tuple[str, ...]:
-    """Parse ``--agents``: comma-separated agent variants (compliant, nonadaptive, adaptive,
-    and beyond the paper adaptive-plan, adaptive-wait: :mod:`rhtn.worlds.variants`)."""
+    """Parse ``--agents``: comma-separated variants of :data:`rhtn.worlds.variants.VARIANTS`."""
     from rhtn.worlds.variants import VARIANTS
 
     return _names(text, "agent", "--agents", tuple(VARIANTS))

@@ -1,56 +1,49 @@
 """The measures of each world, named as in ``rhtn run --json``, with their labels.
 
-The order is the order of the paper's figures (Section 6): O-RESCHU goals, penalty
-points, D-discrepancies; MONSTER goals, gold, deaths, D-discrepancies.
+Everything here is read from the worlds' registry (:data:`rhtn.worlds.registry.WORLDS`):
+each world's measures in the order of its figures (the paper's Section 6: O-RESCHU goals,
+penalty points, D-discrepancies; MONSTER goals, gold, deaths, D-discrepancies), their
+labels and the world's title. The registry is imported on first use, so the results
+store loads without the simulators.
 """
 
 from __future__ import annotations
 
-from types import MappingProxyType
+from typing import TYPE_CHECKING
 
-#: Every measure column of the results store, in a fixed order.
+if TYPE_CHECKING:
+    from rhtn.worlds.registry import WorldInfo
+
+#: The measure columns of the results store's ``episodes`` table, in a fixed order: the
+#: paper's worlds' measures. Any other world's measures are stored beside them
+#: (:mod:`rhtn.lab.store`).
 MEASURE_COLUMNS: tuple[str, ...] = ("goals", "penalty", "gold", "deaths", "discrepancies")
-
-#: The measures of each world, in the order of the paper's figures.
-WORLD_MEASURES: MappingProxyType[str, tuple[str, ...]] = MappingProxyType(
-    {
-        "oreschu": ("goals", "penalty", "discrepancies"),
-        "monster": ("goals", "gold", "deaths", "discrepancies"),
-    }
-)
-
-#: How the figures and the report name each world.
-WORLD_TITLES: MappingProxyType[str, str] = MappingProxyType(
-    {"oreschu": "O-RESCHU", "monster": "MONSTER"}
-)
-
-#: The y-axis label of each measure, per world where the wording differs.
-_LABELS: MappingProxyType[tuple[str, str], str] = MappingProxyType(
-    {
-        ("oreschu", "goals"): "goals achieved per episode (of 5)",
-        ("monster", "goals"): "goals achieved per episode (of 2)",
-        ("oreschu", "penalty"): "penalty points per episode",
-        ("monster", "gold"): "gold collected per episode (of 35)",
-        ("monster", "deaths"): "NPC deaths per episode",
-        ("oreschu", "discrepancies"): "D-discrepancies per episode",
-        ("monster", "discrepancies"): "D-discrepancies per episode",
-    }
-)
 
 #: The keys of an episode result that are not measures.
 RESULT_KEYS: frozenset[str] = frozenset({"domain", "agent", "p", "seed", "ticks"})
 
 
+def _info(world: str) -> WorldInfo | None:
+    from rhtn.worlds.registry import WORLDS
+
+    return WORLDS.get(world)
+
+
 def world_title(world: str) -> str:
-    """The paper's name of ``world`` (``oreschu`` -> ``O-RESCHU``)."""
-    return WORLD_TITLES.get(world, world.upper())
+    """The world's title (``oreschu`` -> ``O-RESCHU``); an unknown world's name in capitals."""
+    info = _info(world)
+    return world.upper() if info is None else info.title
 
 
 def measures_of(world: str) -> tuple[str, ...]:
-    """The measures of ``world``; an unknown world gets every measure column."""
-    return WORLD_MEASURES.get(world, MEASURE_COLUMNS)
+    """The measures of ``world`` in its figures' order; an unknown world gets every column."""
+    info = _info(world)
+    return MEASURE_COLUMNS if info is None else info.measure_keys
 
 
 def measure_label(world: str, measure: str) -> str:
-    """The axis label of ``measure`` in ``world``."""
-    return _LABELS.get((world, measure), measure)
+    """The axis label of ``measure`` in ``world`` (the measure's key when it has none)."""
+    info = _info(world)
+    if info is None or measure not in info.measure_keys:
+        return measure
+    return info.label(measure)

@@ -5,6 +5,9 @@ Tables:
 - ``episodes``: world, agent, p (canonical text, see :func:`rhtn.lab.grid.p_key`),
   episode index, config hash, world seed, tick count and every measure (NULL where a
   world lacks it). Primary key ``(world, agent, p, episode, config_hash)``.
+- ``extra_measures``: made when first needed, the measures of a world beyond the columns
+  of ``episodes`` (a plugin world's, :mod:`rhtn.worlds.plugins`), one row per episode and
+  measure, under the episode's key.
 - ``worlds``: the configuration of each world swept into this file, as JSON, and its
   hash. A file holds one configuration per world; a sweep under another is refused.
 - ``meta``: the base seed, the schema version and the rhtn version that made the file.
@@ -42,7 +45,7 @@ from typing import Any
 
 from rhtn.errors import RhtnError
 from rhtn.lab.grid import EpisodeSpec
-from rhtn.lab.measures import MEASURE_COLUMNS, RESULT_KEYS, WORLD_MEASURES
+from rhtn.lab.measures import MEASURE_COLUMNS, RESULT_KEYS
 
 #: The file name of the store inside a results directory.
 RESULTS_FILE = "results.sqlite"
@@ -66,6 +69,22 @@ _SCHEMA: tuple[str, ...] = (
     f"PRIMARY KEY ({', '.join(_KEY_COLUMNS)})) WITHOUT ROWID",
 )
 _EXPECTED_TABLES = {"meta", "worlds", "episodes"}
+# Made by the first write of a measure beyond the episodes columns, so that files of the
+# paper's worlds keep exactly their schema.
+_EXTRA_TABLE = (
+    "CREATE TABLE IF NOT EXISTS extra_measures (world TEXT NOT NULL, agent TEXT NOT NULL, "
+    "p TEXT NOT NULL, episode INTEGER NOT NULL, config_hash TEXT NOT NULL, "
+    f"measure TEXT NOT NULL, value NUMERIC, PRIMARY KEY ({', '.join(_KEY_COLUMNS)}, measure)) "
+    "WITHOUT ROWID"
+)
+
+
+def _world_measures(world: str) -> tuple[str, ...]:
+    """The measures a registered world's results must hold; none for an unknown world."""
+    from rhtn.worlds.registry import WORLDS
+
+    info = WORLDS.get(world)
+    return () if info is None else info.measure_keys
 _CLAIMS_TABLE = (
     "CREATE TABLE IF NOT EXISTS claims (world TEXT NOT NULL, config_hash TEXT NOT NULL, "
     "agent TEXT NOT NULL, p TEXT NOT NULL, first INTEGER NOT NULL, stop INTEGER NOT NULL, "
@@ -147,12 +166,13 @@ def episode_row(spec: EpisodeSpec, result: Mapping[str, Any], config_hash: str) 
     where = f"episode {spec.world}/{spec.agent}/p={spec.p}/#{spec.episode}"
     if "ticks" not in result:
         raise RhtnError(f"{where}: the result has no 'ticks'")
-    unknown = set(result) - RESULT_KEYS - set(MEASURE_COLUMNS)
+    own = _world_measures(spec.world)
+    unknown = set(result) - RESULT_KEYS - set(MEASURE_COLUMNS) - set(own)
     if unknown:
         raise RhtnError(
             f"{where}: the result has measures the store does not know: {sorted(unknown)}"
         )
-    missing = [m for m in WORLD_MEASURES.get(spec.world, ()) if m not in result]
+    missing = [m for m in own if m not in result]
     if missing:
         raise RhtnError(f"{where}: the result lacks the measures {missing}")
     for key, expected in (("agent", spec.agent), ("seed", spec.seed)):
@@ -169,6 +189,9 @@ def episode_row(spec: EpisodeSpec, result: Mapping[str, Any], config_hash: str) 
     }
     for measure in MEASURE_COLUMNS:
         row[measure] = result.get(measure)
+    extra = {m: result[m] for m in own if m not in MEASURE_COLUMNS}
+    if extra:
+        row["extra"] = extra
     return row
 
 
@@ -441,6 +464,11 @@ class ResultsStore:
         if not rows:
             return 0
         placeholders = ", ".join("?" for _ in _ROW_COLUMNS)
+        extras = [
+            (*(row[c] for c in _KEY_COLUMNS), measure, value)
+            for row in rows
+            for measure, value in row.get("extra", {}).items()
+        ]
         before = self._db.total_changes
         with self._transaction() as db:
             db.executemany(
@@ -449,6 +477,13 @@ class ResultsStore:
                 [tuple(row[c] for c in _ROW_COLUMNS) for row in rows],
             )
             written = self._db.total_changes - before
+            if extras:
+                db.execute(_EXTRA_TABLE)
+                db.executemany(
+                    "INSERT INTO extra_measures VALUES (?, ?, ?, ?, ?, ?, ?) "
+                    "ON CONFLICT DO NOTHING",
+                    extras,
+                )
             if release is not None:
                 head = rows[0]
                 db.execute(
@@ -535,5 +570,24 @@ class ResultsStore:
                 f"WHERE world = ? AND config_hash = ? ORDER BY agent, CAST(p AS REAL), episode",
                 (world, configs[world][0]),
             )
-            out.extend(dict(zip(_ROW_COLUMNS, row, strict=True)) for row in cursor)
+            found = [dict(zip(_ROW_COLUMNS, row, strict=True)) for row in cursor]
+            self._add_extra_measures(world, configs[world][0], found)
+            out.extend(found)
         return out
+
+    def _add_extra_measures(self, world: str, config_hash: str, rows: list[dict[str, Any]]) -> None:
+        """Put each row's measures from ``extra_measures`` (if the file has it) into the row."""
+        has_table = self._db.execute(
+            "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'extra_measures'"
+        ).fetchone()
+        if not has_table:
+            return
+        by_key = {(r["agent"], r["p"], r["episode"]): r for r in rows}
+        for agent, p, episode, measure, value in self._db.execute(
+            "SELECT agent, p, episode, measure, value FROM extra_measures "
+            "WHERE world = ? AND config_hash = ?",
+            (world, config_hash),
+        ):
+            row = by_key.get((agent, p, episode))
+            if row is not None:
+                row[measure] = value

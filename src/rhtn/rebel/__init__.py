@@ -4,13 +4,20 @@ from rhtn.rebel.agent import Agent
 from rhtn.rebel.decision import Decision, DirectiveEvent
 from rhtn.rebel.directives import IMMEDIATE, PROJECTED, Directive, Discrepancy, first_violation
 from rhtn.rebel.environment import Environment, SimulatedEnvironment, run_online
-from rhtn.rebel.policies import POLICIES, Adaptive, Compliant, Nonadaptive, Policy, policy_named
+from rhtn.rebel.policies import (
+    PAPER_POLICIES,
+    Adaptive,
+    Compliant,
+    Nonadaptive,
+    Policy,
+    policy_named,
+)
 from rhtn.rebel.repairs import Abandon, Repair, replace_first
 from rhtn.rebel.trace import TraceError, TraceWriter, iter_trace, read_trace
 
 __all__ = [
     "IMMEDIATE",
-    "POLICIES",
+    "PAPER_POLICIES",
     "PROJECTED",
     "Abandon",
     "Adaptive",

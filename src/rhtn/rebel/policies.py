@@ -7,7 +7,6 @@ subclassing :class:`Policy` and overriding :meth:`Policy.respond`.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
-from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, TypeAlias
 
 from rhtn.errors import ConfigError, DomainError
@@ -108,19 +107,23 @@ class Adaptive(Policy):
         return as_response(fn(discrepancy, state, tasks), f"{domain.name}.{where}")
 
 
-POLICIES: MappingProxyType[str, type[Policy]] = MappingProxyType(
-    {"compliant": Compliant, "nonadaptive": Nonadaptive, "adaptive": Adaptive}
-)
+PAPER_POLICIES: tuple[type[Policy], ...] = (Compliant, Nonadaptive, Adaptive)
+"""The paper's three policies, in the paper's order. Each class's ``name`` is its name
+everywhere: :data:`rhtn.worlds.variants.VARIANTS` builds the paper's variants from these."""
+
+PAPER_NAMES: tuple[str, ...] = tuple(policy.name for policy in PAPER_POLICIES)
+"""The names of :data:`PAPER_POLICIES`."""
 
 
 def policy_named(name: str) -> Policy:
-    """The built-in policy called ``name`` (``compliant``, ``nonadaptive``, ``adaptive``)."""
-    try:
-        return POLICIES[name]()
-    except KeyError:
-        raise ConfigError(
-            f"unknown agent {name!r}; choose one of {', '.join(POLICIES)}"
-        ) from None
+    """The paper's policy called ``name`` (``compliant``, ``nonadaptive``, ``adaptive``).
+
+    The variants beyond the paper, and plugins', are :mod:`rhtn.worlds.variants`'.
+    """
+    for policy in PAPER_POLICIES:
+        if policy.name == name:
+            return policy()
+    raise ConfigError(f"unknown agent {name!r}; choose one of {', '.join(PAPER_NAMES)}")
 
 
 PolicyLike: TypeAlias = "str | type[Policy] | Policy"
@@ -130,7 +133,7 @@ PolicyLike: TypeAlias = "str | type[Policy] | Policy"
 def as_policy(
     policy: object,
     named: Callable[[str], Policy] = policy_named,
-    names: Iterable[str] = POLICIES,
+    names: Iterable[str] = PAPER_NAMES,
 ) -> Policy:
     """The policy ``policy`` stands for: a name (looked up with ``named``), a class, an instance.
 
@@ -150,7 +153,7 @@ def as_policy(
     raise ConfigError(policy_error(policy, names))
 
 
-def policy_error(policy: object, names: Iterable[str] = POLICIES) -> str:
+def policy_error(policy: object, names: Iterable[str] = PAPER_NAMES) -> str:
     """The one message for a value that is not a policy."""
     return (
         f"a policy is a name ({', '.join(names)}), a Policy subclass or a Policy "

@@ -10,14 +10,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from rhtn.errors import ConfigError
-from rhtn.viz.painter import load_font, paint
+from rhtn.viz.painter import load_font, paint, world_look
 from rhtn.viz.palette import rgb
 from rhtn.viz.records import EpisodeTrace
 
 if TYPE_CHECKING:
     import numpy as np
-
-DOMAIN_TITLES = {"oreschu": "O-RESCHU", "monster": "MONSTER"}
 
 
 def caption_height(cell_px: int) -> int:
@@ -144,7 +142,7 @@ def _caption(trace: EpisodeTrace, index: int, width: int, cell_px: int) -> np.nd
     episode, tick = trace.episode, trace.ticks[index]
     size = _caption_font_px(cell_px)
     font = load_font(size)
-    title = DOMAIN_TITLES.get(str(episode.get("domain")), str(episode.get("domain")))
+    title = world_look(episode)[0]
     head = f"{title} · {episode.get('agent')} · p={episode.get('p')} · seed {episode.get('seed')}"
     measures = tick.get("measures") or {}
     line = f"tick {tick['tick']}/{trace.ticks[-1]['tick']}"

@@ -62,7 +62,7 @@ def paint(
     draw = ImageDraw.Draw(image)
     _grid(draw, width, height, c)
 
-    monsters = episode.get("hazard_kind") == "monster"
+    monsters = world_look(episode)[1] == "monster"
     covered: set[tuple[int, int]] = set()
     for hazard in tick.get("hazards", ()):
         covered |= _hazard(draw, hazard, monsters, width, height, c)
@@ -83,6 +83,22 @@ def paint(
     _start(draw, start, on_start, start in covered, c)
     _agents(draw, agents, colours, start, c)
     return np.asarray(image, dtype=np.uint8).copy()
+
+
+def world_look(episode: Mapping[str, Any]) -> tuple[str, str]:
+    """The title of an episode's world and how its hazards are drawn (``"zone"``, ``"monster"``).
+
+    Both come from the world's registry entry; a trace of a world that is not installed
+    gets its domain's name and, as rhtn's traces have always said, ``"monster"`` for
+    hazards of that kind, else ``"zone"``.
+    """
+    from rhtn.worlds.registry import WORLDS
+
+    domain = str(episode.get("domain"))
+    info = WORLDS.get(domain)
+    if info is not None:
+        return info.title, info.hazard_drawing
+    return domain, "monster" if episode.get("hazard_kind") == "monster" else "zone"
 
 
 def agent_rgb(episode: Mapping[str, Any], agent: Mapping[str, Any]) -> RGB:

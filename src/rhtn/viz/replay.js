@@ -28,7 +28,8 @@
     else if (record.type === "measures") finalMeasures = record;
     // Any other type is a world's own record: kept in the trace, not shown.
   }
-  const monsters = episode.hazard_kind === "monster";
+  // How hazards look, and the world's title, come from the world's registry entry.
+  const monsters = view.hazard_drawing === "monster";
   const lastIndex = ticks.length - 1;
   const MOVES = { up: [0, -1], down: [0, 1], left: [-1, 0], right: [1, 0] };
 
@@ -520,10 +521,8 @@
     return node;
   }
 
-  const DOMAINS = { oreschu: "O-RESCHU", monster: "MONSTER" };
-
   function buildHeader() {
-    const domain = DOMAINS[episode.domain] || String(episode.domain);
+    const domain = view.title || String(episode.domain);
     const title = domain + " · " + episode.agent + " agent";
     document.getElementById("title").textContent = title;
     document.title = "rhtn replay: " + title + ", seed " + episode.seed;
@@ -547,7 +546,7 @@
       li.appendChild(document.createTextNode(label));
       legend.appendChild(li);
     }
-    item(monsters ? palette.monster : palette.zone, monsters ? "monster (id, hp)" : "red zone (id)");
+    item(monsters ? palette.monster : palette.zone, String(episode.hazard_kind) + (monsters ? " (id, hp)" : " (id)"));
     item(palette.start, "start (agents on it)");
     episode.goals.forEach(function (goal, i) {
       item(goalColors[i], String(goal.name) + (monsters ? " gold" : ""));

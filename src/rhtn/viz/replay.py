@@ -25,6 +25,7 @@ from typing import Any
 
 from rhtn.errors import ConfigError
 from rhtn.rebel.trace import TraceError
+from rhtn.viz.painter import world_look
 from rhtn.viz.palette import PALETTE, goal_rgb
 from rhtn.viz.records import EpisodeTrace, check_records
 
@@ -75,7 +76,9 @@ def replay_html(trace: EpisodeTrace) -> str:
         "#{:02x}{:02x}{:02x}".format(*goal_rgb(goal.get("color"), index))
         for index, goal in enumerate(trace.episode["goals"])
     ]
-    view = {"palette": PALETTE, "goal_colors": goal_colors}
+    title, drawing = world_look(trace.episode)
+    view = {"palette": PALETTE, "goal_colors": goal_colors, "title": title,
+            "hazard_drawing": drawing}
     slots = {
         "CSP": _policy(script, style),
         "VERSION": __version__,

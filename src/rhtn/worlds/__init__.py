@@ -6,12 +6,12 @@ repairs. :func:`run_episode` plays one episode with R-HTN agents.
 """
 
 from rhtn.worlds.ascii import from_ascii, render
-from rhtn.worlds.config import MonsterConfig, OreschuConfig, make_config
+from rhtn.worlds.config import MonsterConfig, OreschuConfig, WorldConfig
 from rhtn.worlds.episode import Episode, play, run_episode
 from rhtn.worlds.grid import MOVES, STEPS, Board, GridState, HazardId
 from rhtn.worlds.monster import Monster, monster_domain
 from rhtn.worlds.oreschu import Oreschu, oreschu_domain
-from rhtn.worlds.registry import WORLDS, WorldInfo, world_named
+from rhtn.worlds.registry import WORLDS, Layer, Measure, WorldInfo, make_config, world_named
 from rhtn.worlds.simulator import ABANDONED, ACTIVE, DEAD, REACHED, STOPPED, GridWorld
 
 __all__ = [
@@ -28,10 +28,13 @@ __all__ = [
     "GridState",
     "GridWorld",
     "HazardId",
+    "Layer",
+    "Measure",
     "Monster",
     "MonsterConfig",
     "Oreschu",
     "OreschuConfig",
+    "WorldConfig",
     "WorldInfo",
     "from_ascii",
     "make_config",

@@ -27,20 +27,17 @@ from collections.abc import Mapping
 from typing import Any
 
 from rhtn.errors import ConfigError
-from rhtn.worlds.config import make_config
 from rhtn.worlds.goals import goal_name
 from rhtn.worlds.grid import Board, Cell
-from rhtn.worlds.registry import world_named
+from rhtn.worlds.registry import make_config, world_named
 from rhtn.worlds.simulator import GridWorld
-
-_HAZARD_CHAR = {"oreschu": "#", "monster": "M"}
 
 
 def render(world: GridWorld) -> str:
     """The grid of ``world`` as text, then one line of measures and one per agent."""
     board = world.board
     state = world.state
-    hazard = _HAZARD_CHAR.get(world.name, "#")
+    hazard = world_named(world.name).hazard_char
     coins = getattr(world, "coins", None)
     rows = [["."] * board.width for _ in range(board.height)]
     sx, sy = board.start
@@ -73,11 +70,12 @@ def render(world: GridWorld) -> str:
 
 def legend(world: GridWorld) -> str:
     """What the characters of :func:`render` mean for ``world``."""
-    hazard = _HAZARD_CHAR.get(world.name, "#")
+    info = world_named(world.name)
+    hazard = info.hazard_char
     goals = "  ".join(
         f"{chr(ord('a') + i)} {goal_name(i)}" for i in range(min(26, len(world.board.goal_cells)))
     )
-    kind = "destinations" if world.name == "oreschu" else "gold cells"
+    kind = info.goal_kind
     return (
         f"legend: 0-9 agents (* several on a cell), {hazard} {world.hazard_kind}, S start, "
         f"{kind} by letter (upper case: under a {world.hazard_kind})\n{kind}: {goals}"
@@ -144,18 +142,21 @@ def from_ascii(
                     raise ConfigError(f"map cell ({x}, {y}): unknown mark {ch!r} in {token!r}")
     _check_numbered(agents, "agents", "digits from 0")
     _check_numbered(letters, "goals", "letters from a")
-    size_key, gap_key = (
-        ("zone_size", "zone_gap") if info.name == "oreschu" else ("monster_size", "monster_gap")
-    )
-    size = settings.get(size_key, 2)
-    corners = _squares(hazard_cells, size if type(size) is int and size > 0 else 2)
-    counts: dict[str, int] = {"width": width, "height": height}
-    if info.name == "oreschu":
-        counts.update(agents=len(agents), destinations=len(letters), zones=len(corners))
-    else:
-        if len(agents) != 1:
-            raise ConfigError(f"a monster map has one NPC, drawn as 0; this one has {len(agents)}")
-        counts.update(gold_cells=len(letters), monsters=len(corners))
+    goals_key, hazards_key, size_key, gap_key = info.config.layout_names()
+    default_size = getattr(info.config(), size_key)
+    size = settings.get(size_key, default_size)
+    corners = _squares(hazard_cells, size if type(size) is int and size > 0 else default_size)
+    counts: dict[str, int] = {
+        "width": width, "height": height, goals_key: len(letters), hazards_key: len(corners),
+    }
+    agents_key = info.simulator.agents_setting
+    if agents_key is not None:
+        counts[agents_key] = len(agents)
+    elif len(agents) != 1:
+        raise ConfigError(
+            f"a {info.name} map has one {info.simulator.agent_kind}, drawn as 0; this one has "
+            f"{len(agents)}"
+        )
     for key in counts:
         if key in settings:
             raise ConfigError(f"{key} comes from the map; do not pass it")
@@ -176,14 +177,15 @@ def from_ascii(
     for agent in chosen:
         if agent not in agents:
             raise ConfigError(f"goals names agent {agent}, which is not on the map")
-    if info.name == "oreschu":
-        picked = [chosen.get(i, chr(ord("a") + i) if i in letters else None) for i in agents]
-    else:
-        picked = [chosen.get(0)]
+    picked = [chosen.get(i, _letter(info.simulator.drawn_goal(i, letters))) for i in agents]
     goal_indices = [None if g is None else _goal_index(g, letters) for g in picked]
     simulator = info.simulator(config)
     simulator.set_up(board, cells, goal_indices, seed=seed)
     return simulator
+
+
+def _letter(goal: int | None) -> str | None:
+    return None if goal is None else chr(ord("a") + goal)
 
 
 def _add_once(found: dict[int, Cell], key: int, cell: Cell, what: str) -> None:

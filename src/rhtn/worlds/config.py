@@ -1,5 +1,7 @@
 """The worlds' settings: every number of SPEC sections 2 and 3, as validated frozen values.
 
+:func:`rhtn.worlds.registry.make_config` finds a world's configuration class by name.
+
 >>> OreschuConfig().energy, MonsterConfig().max_ticks
 (38, 100)
 >>> OreschuConfig(zones=10, width=5, height=5)  # doctest: +ELLIPSIS
@@ -12,9 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
-from collections.abc import Mapping
 from dataclasses import dataclass, fields
-from types import MappingProxyType
 from typing import Any, ClassVar
 
 from rhtn.errors import ConfigError
@@ -44,8 +44,13 @@ def _hash(world: str, settings: dict[str, Any]) -> str:
     return hashlib.sha256(canonical.encode()).hexdigest()
 
 
-class _Config:
-    """What both worlds' configurations share: validation, ``to_dict`` and the hash."""
+class WorldConfig:
+    """What every world's configuration shares: validation, ``to_dict`` and the hash.
+
+    A world of one's own subclasses it as a frozen dataclass with ``width``, ``height``,
+    ``max_ticks`` and ``p`` among its fields, and sets the class variables below (see
+    ``docs/extending.md``).
+    """
 
     world: ClassVar[str]
     # Integer settings as (name, least value, greatest value or None).
@@ -55,8 +60,11 @@ class _Config:
     _flags: ClassVar[tuple[str, ...]] = ()
     # Settings that take one of a few words, as (name, the words).
     _choices: ClassVar[tuple[tuple[str, tuple[str, ...]], ...]] = ()
-    # The names of the hazard count, size and gap settings, for error messages.
+    # The names of the hazard count, size and gap settings: what lays out the map and
+    # what error messages name.
     _layout_names: ClassVar[tuple[str, str, str]]
+    # The name of the setting that counts the goal cells.
+    _goal_count: ClassVar[str]
     # Declared here for the shared checks; the dataclasses below define them as fields.
     width: int
     height: int
@@ -116,6 +124,21 @@ class _Config:
                 f"change {', '.join(self._layout_names)}, width or height"
             )
 
+    def layout(self) -> tuple[int, int, int, int]:
+        """The map's numbers: goal cells, hazards, a hazard's side, the gap between hazards."""
+        goals, hazards, size, gap = (getattr(self, name) for name in self.layout_names())
+        return goals, hazards, size, gap
+
+    @classmethod
+    def layout_names(cls) -> tuple[str, str, str, str]:
+        """The names of the settings :meth:`layout` reads, in its order."""
+        return (cls._goal_count, *cls._layout_names)
+
+    @classmethod
+    def layout_settings(cls) -> str:
+        """The settings that shape the map, for a message on a map that cannot be drawn."""
+        return f"{', '.join(cls._layout_names)}, {cls._goal_count}, width or height"
+
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
         """The names of every setting, in declaration order."""
@@ -154,7 +177,7 @@ class _Config:
 
 
 @dataclass(frozen=True)
-class OreschuConfig(_Config):
+class OreschuConfig(WorldConfig):
     """O-RESCHU's settings (SPEC section 2); the defaults are the paper's.
 
     Attributes:
@@ -253,6 +276,7 @@ class OreschuConfig(_Config):
         ("repair_distance", DISTANCES), ("respawn_timing", RESPAWN_TIMINGS),
     )
     _layout_names: ClassVar[tuple[str, str, str]] = ("zones", "zone_size", "zone_gap")
+    _goal_count: ClassVar[str] = "destinations"
 
     def _check(self) -> None:
         if self.destinations < self.agents and not self.shared_destinations:
@@ -269,7 +293,7 @@ class OreschuConfig(_Config):
 
 
 @dataclass(frozen=True)
-class MonsterConfig(_Config):
+class MonsterConfig(WorldConfig):
     """MONSTER's settings (SPEC section 3); the defaults are the paper's.
 
     Attributes:
@@ -366,6 +390,7 @@ class MonsterConfig(_Config):
         ("repair_distance", DISTANCES), ("respawn_timing", RESPAWN_TIMINGS),
     )
     _layout_names: ClassVar[tuple[str, str, str]] = ("monsters", "monster_size", "monster_gap")
+    _goal_count: ClassVar[str] = "gold_cells"
 
     def _check(self) -> None:
         if self.goals > self.gold_cells:
@@ -379,12 +404,7 @@ class MonsterConfig(_Config):
         )
 
 
-CONFIGS: Mapping[str, type[_Config]] = MappingProxyType(
-    {"oreschu": OreschuConfig, "monster": MonsterConfig}
-)
-
-
-def check_names(world: str, config_type: type[_Config], settings: dict[str, Any]) -> None:
+def check_names(world: str, config_type: type[WorldConfig], settings: dict[str, Any]) -> None:
     """Raise :class:`ConfigError` naming the first setting ``config_type`` does not have."""
     valid = config_type.field_names()
     for name in settings:
@@ -392,87 +412,3 @@ def check_names(world: str, config_type: type[_Config], settings: dict[str, Any]
             raise ConfigError(
                 f"unknown {world} setting {name!r}; valid settings: {', '.join(valid)}"
             )
-
-
-def make_config(world: str, **overrides: Any) -> OreschuConfig | MonsterConfig:
-    """The configuration of ``world`` (``"oreschu"`` or ``"monster"``) with some settings changed.
-
-    Raises :class:`ConfigError` for an unknown world, an unknown setting (naming the
-    valid ones), or a value out of range.
-
-    >>> make_config("monster", p=0.25).p
-    0.25
-    """
-    try:
-        config_type = CONFIGS[world]
-    except (KeyError, TypeError):
-        raise ConfigError(
-            f"unknown world {world!r}; choose one of {', '.join(CONFIGS)}"
-        ) from None
-    check_names(world, config_type, overrides)
-    return config_type(**overrides)  # type: ignore[return-value]
-
-
-def settings_from_text(world: str, items: list[str] | tuple[str, ...]) -> dict[str, Any]:
-    """Settings from ``key=value`` strings (the CLI's ``--set``), each read as its field's type.
-
-    >>> settings_from_text("oreschu", ["energy=50", "p=0.25"])
-    {'energy': 50, 'p': 0.25}
-    """
-    config_type = make_config(world).__class__
-    settings: dict[str, Any] = {}
-    for item in items:
-        key, sep, text = item.partition("=")
-        key = key.strip()
-        if not sep or not key:
-            raise ConfigError(f"--set {item!r}: write a setting as key=value, e.g. energy=50")
-        check_names(world, config_type, {key: None})
-        kind = config_type.field_type(key)
-        try:
-            settings[key] = _flag(text) if kind is bool else kind(text.strip())
-        except ValueError:
-            what = {int: "an integer", float: "a number", bool: "true or false",
-                    str: "a word"}[kind]
-            raise ConfigError(f"--set {item!r}: {key} takes {what}, not {text!r}") from None
-    return settings
-
-
-def _flag(text: str) -> bool:
-    """``true``/``false`` (also ``yes``/``no``, ``1``/``0``) as a bool; ValueError otherwise."""
-    word = text.strip().lower()
-    if word in ("true", "yes", "1", "on"):
-        return True
-    if word in ("false", "no", "0", "off"):
-        return False
-    raise ValueError(text)
-
-
-#: The name of each world's hazard gap setting: what the world-neutral ``gap`` sets.
-GAP_SETTINGS: Mapping[str, str] = MappingProxyType(
-    {"oreschu": "zone_gap", "monster": "monster_gap"}
-)
-
-
-def gap_setting(world: str, gap: object) -> dict[str, int]:
-    """``{"zone_gap": gap}`` or ``{"monster_gap": gap}``: the world-neutral ``gap`` option.
-
-    ``gap`` is the least number of free cells between two hazards (SPEC: 1). 0 lets
-    hazards touch, edge to edge or corner to corner, so that an agent can be boxed in;
-    hazards never overlap, whatever the gap: each cell belongs to at most one hazard
-    (the occupancy grid holds one, and a directive's witness names one). Placement
-    draws uniformly among the corners that keep the gap, as it does for gap 1.
-
-    >>> gap_setting("monster", 0)
-    {'monster_gap': 0}
-    """
-    if type(gap) is not int or gap < 0:
-        raise ConfigError(
-            f"gap must be a whole number >= 0 (0 lets hazards touch; they never overlap), "
-            f"not {gap!r}"
-        )
-    try:
-        return {GAP_SETTINGS[world]: gap}
-    except KeyError:
-        raise ConfigError(
-            f"unknown world {world!r}; choose one of {', '.join(GAP_SETTINGS)}"
-        ) from None

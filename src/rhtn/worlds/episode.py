@@ -23,30 +23,17 @@ from rhtn.errors import ConfigError
 from rhtn.htn.tasks import Task
 from rhtn.rebel.agent import Agent
 from rhtn.rebel.decision import ABANDONED, ACTED, Decision
-from rhtn.rebel.policies import Policy, PolicyLike
-from rhtn.rebel.policies import as_policy as policy_of
+from rhtn.rebel.policies import PolicyLike
 from rhtn.rebel.trace import TraceWriter
-from rhtn.worlds.config import gap_setting, make_config
-from rhtn.worlds.registry import world_named
+from rhtn.worlds.registry import gap_setting, make_config, world_named
 from rhtn.worlds.simulator import ACTIVE, GridWorld
-from rhtn.worlds.strategies import Strategy
 from rhtn.worlds.streams import check_seed
-from rhtn.worlds.variants import VARIANTS, strategy_of, variant_named
+from rhtn.worlds.variants import Chosen, choose
 
 
 def reach_tasks(agent: int, goal: int | None) -> list[Task]:
     """The task list the user gives ``agent`` for ``goal``: ``[("reach", agent, goal)]``."""
     return [] if goal is None else [("reach", agent, goal)]
-
-
-def as_policy(agent: PolicyLike, patience: int | None = None) -> Policy:
-    """The policy an ``agent`` argument stands for: a variant's name, a Policy class or object.
-
-    ``patience`` sets ``adaptive-wait``'s bound of ticks (it is refused for any other).
-    """
-    if patience is not None and not isinstance(agent, str):
-        raise ConfigError("patience goes with an agent named adaptive-wait, not a Policy")
-    return policy_of(agent, lambda name: variant_named(name, patience=patience), VARIANTS)
 
 
 def world_settings(world: str, gap: int | None, config: dict[str, Any]) -> dict[str, Any]:
@@ -84,9 +71,7 @@ class Episode:
         **config: Any,
     ) -> None:
         info = world_named(world)
-        self.policy = as_policy(agent, patience)
-        strategy_of(self.policy, lookahead)  # a bad lookahead fails here, not mid-episode
-        self.lookahead = lookahead
+        self.agent = choose(agent, patience=patience, lookahead=lookahead)
         self.seed = check_seed(seed)
         settings = world_settings(info.name, gap, config)
         self.world: GridWorld = info.simulator(make_config(info.name, p=p, **settings))
@@ -103,11 +88,8 @@ class Episode:
         ``on_tick(world)`` is called after the start and after every tick.
         """
         self.world.reset(self.seed)
-        return play(
-            self.world, self.policy, lookahead=self.lookahead, trace=self.trace,
-            record=self.record, decisions=self.keep_decisions, timed=self.timed,
-            on_tick=on_tick,
-        )
+        return _played(self.world, self.agent, self.trace, self.record, self.keep_decisions,
+                       self.timed, on_tick)
 
 
 def play(
@@ -130,13 +112,24 @@ def play(
     goal. Arguments and result are those of :func:`run_episode`; ``on_tick(world)`` is
     called after the start and after every tick.
     """
-    policy = as_policy(agent, patience)
-    strategy = strategy_of(policy, lookahead)
+    return _played(world, choose(agent, patience=patience, lookahead=lookahead), trace, record,
+                   decisions, timed, on_tick)
+
+
+def _played(
+    world: GridWorld,
+    agent: Chosen,
+    trace: str | Path | TraceWriter | None,
+    record: bool,
+    decisions: bool,
+    timed: bool,
+    on_tick: Callable[[GridWorld], None] | None,
+) -> dict[str, Any]:
     if trace is not None and not isinstance(trace, str | Path | TraceWriter):
         raise ConfigError(f"trace must be a path or a TraceWriter, not {trace!r}")
     writer = TraceWriter(trace) if isinstance(trace, str | Path) else trace
     try:
-        return _play(world, policy, strategy, writer, record, decisions, timed, on_tick)
+        return _play(world, agent, writer, record, decisions, timed, on_tick)
     finally:
         if writer is not None and writer is not trace:
             writer.close()
@@ -144,14 +137,14 @@ def play(
 
 def _play(
     world: GridWorld,
-    policy: Policy,
-    strategy: Strategy,
+    chosen: Chosen,
     writer: TraceWriter | None,
     record: bool,
     decisions: bool,
     timed: bool,
     on_tick: Callable[[GridWorld], None] | None,
 ) -> dict[str, Any]:
+    policy, strategy = chosen.policy, chosen.strategy
     domain = world.domain_for(strategy)
     fmt = domain.format_task
     lookahead = strategy.lookahead
@@ -174,11 +167,10 @@ def _play(
             records.append(line)
 
     if outputs:
-        head = world.episode_record(policy.name)
-        if strategy.lookahead != 1 or strategy.repair == "wait":
-            head["agent_options"] = {"lookahead": strategy.lookahead}
-            if strategy.repair == "wait":
-                head["agent_options"]["patience"] = strategy.patience
+        head = world.episode_record(chosen.name)
+        options = strategy.agent_options()
+        if options:
+            head["agent_options"] = options
         emit(head)
         emit(world.tick_record())
     if on_tick is not None:
@@ -219,7 +211,7 @@ def _play(
             on_tick(world)
     result: dict[str, Any] = {
         "domain": world.name,
-        "agent": policy.name,
+        "agent": chosen.name,
         "p": world.config.p,
         "seed": world.seed,
         "ticks": world.tick,

@@ -23,7 +23,7 @@ settings of :class:`MonsterConfig`.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from typing import Any
 
 from rhtn.errors import ConfigError
@@ -32,7 +32,7 @@ from rhtn.rebel.directives import Discrepancy
 from rhtn.rebel.repairs import Abandon
 from rhtn.worlds.config import MonsterConfig
 from rhtn.worlds.goals import goal_name
-from rhtn.worlds.grid import DELTAS, Board, Cell, GridState, HazardId, lay_out, unknown_move
+from rhtn.worlds.grid import DELTAS, Cell, GridState, HazardId, unknown_move
 from rhtn.worlds.navigation import navigation_domain
 from rhtn.worlds.readings import NavigationReadings, ReadingMemory
 from rhtn.worlds.simulator import ABANDONED, ACTIVE, DEAD, REACHED, STOPPED, GridWorld
@@ -84,7 +84,7 @@ def monster_domain(
     wind = config.wind > 0.0
     readings = NavigationReadings.of(config)
     domain = navigation_domain(
-        "monster", wind=wind, waits=strategy.repair == "wait", readings=readings,
+        "monster", wind=wind, waits=strategy.repair.waits, readings=readings,
         memory=memory,
     )
     domain.directive(
@@ -121,29 +121,21 @@ class Monster(GridWorld):
     name = "monster"
     hazard_kind = "monster"
     config_type = MonsterConfig
+    agents_setting = None
+    agent_kind = "NPC"
     config: MonsterConfig
+
+    @classmethod
+    def drawn_goal(cls, agent: int, goals: Collection[int]) -> int | None:
+        """None: the user draws the NPC's first gold cell when the map names none."""
+        return None
 
     def build_domain(self, strategy: Strategy | None = None) -> Domain:
         """MONSTER's HTN domain for this configuration (see :func:`monster_domain`)."""
         return monster_domain(self.config, strategy, self.memory)
 
-    def _counts(self) -> tuple[int, int]:
-        return self.config.gold_cells, self.config.monsters
-
-    def _lay_out(self) -> Board:
-        c = self.config
-        return lay_out(
-            self.streams.map,
-            width=c.width,
-            height=c.height,
-            goals=c.gold_cells,
-            hazards=c.monsters,
-            size=c.monster_size,
-            gap=c.monster_gap,
-            what="monsters",
-            settings="monsters, monster_size, monster_gap, gold_cells, width or height",
-            avoid_goals=c.monsters_avoid_gold,
-        )
+    def _layout_readings(self) -> dict[str, Any]:
+        return {"avoid_goals": self.config.monsters_avoid_gold}
 
     def _protected_goals(self) -> tuple[Cell, ...]:
         return self.board.goal_cells if self.config.monsters_avoid_gold else ()

@@ -35,7 +35,7 @@ from rhtn.rebel.repairs import Abandon
 from rhtn.worlds.config import OreschuConfig
 from rhtn.worlds.energy import Costs, EnergyRule, EnergyState, explain_energy
 from rhtn.worlds.goals import goal_name
-from rhtn.worlds.grid import DELTAS, Board, Cell, GridState, HazardId, lay_out, unknown_move
+from rhtn.worlds.grid import DELTAS, Cell, GridState, HazardId, unknown_move
 from rhtn.worlds.navigation import navigation_domain
 from rhtn.worlds.readings import NavigationReadings, ReadingMemory
 from rhtn.worlds.simulator import ABANDONED, ACTIVE, REACHED, STOPPED, GridWorld
@@ -85,7 +85,7 @@ def oreschu_domain(
     wind = config.wind > 0.0
     readings = NavigationReadings.of(config)
     domain = navigation_domain(
-        "oreschu", wind=wind, waits=strategy.repair == "wait", readings=readings,
+        "oreschu", wind=wind, waits=strategy.repair.waits, readings=readings,
         memory=memory,
     )
     red = on_every_outcome(in_red_zone) if wind else in_red_zone
@@ -135,24 +135,10 @@ class Oreschu(GridWorld):
         """O-RESCHU's HTN domain for this configuration (see :func:`oreschu_domain`)."""
         return oreschu_domain(self.config, strategy, self.memory)
 
-    def _counts(self) -> tuple[int, int]:
-        return self.config.destinations, self.config.zones
-
-    def _lay_out(self) -> Board:
+    def _layout_readings(self) -> dict[str, Any]:
         c = self.config
-        return lay_out(
-            self.streams.map,
-            width=c.width,
-            height=c.height,
-            goals=c.destinations,
-            hazards=c.zones,
-            size=c.zone_size,
-            gap=c.zone_gap,
-            what="red zones",
-            settings="zones, zone_size, zone_gap, destinations, width or height",
-            starts=c.agents if c.separate_starts else 1,
-            avoid_goals=c.zones_avoid_destinations,
-        )
+        return {"starts": c.agents if c.separate_starts else 1,
+                "avoid_goals": c.zones_avoid_destinations}
 
     def _protected_goals(self) -> tuple[Cell, ...]:
         return self.board.goal_cells if self.config.zones_avoid_destinations else ()

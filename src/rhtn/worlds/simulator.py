@@ -19,14 +19,14 @@ current planning state, ``world.measures()`` the measures so far, and
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from typing import Any, ClassVar
 
 from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
-from rhtn.worlds.config import _Config, check_names
+from rhtn.worlds.config import WorldConfig, check_names
 from rhtn.worlds.goals import goal_color, goal_name
-from rhtn.worlds.grid import Board, Cell, GridState, occupied
+from rhtn.worlds.grid import Board, Cell, GridState, lay_out, occupied
 from rhtn.worlds.readings import BEFORE, RANDOM, ReadingMemory
 from rhtn.worlds.strategies import Strategy
 from rhtn.worlds.streams import Streams, check_seed
@@ -62,7 +62,11 @@ class GridWorld:
 
     name: ClassVar[str]
     hazard_kind: ClassVar[str]
-    config_type: ClassVar[type[_Config]]
+    config_type: ClassVar[type[WorldConfig]]
+    #: The setting that counts the agents, or None for a world of one agent.
+    agents_setting: ClassVar[str | None] = "agents"
+    #: What an agent is, for messages (``"NPC"``).
+    agent_kind: ClassVar[str] = "agent"
     # Set by each world's _start (through reset or set_up), not by __init__.
     state: GridState
     status: list[str]
@@ -107,7 +111,19 @@ class GridWorld:
         return domain
 
     def _lay_out(self) -> Board:
-        raise NotImplementedError
+        """A random map of the configuration's goal cells and hazards (SPEC 2's layout)."""
+        c = self.config
+        goals, hazards, size, gap = c.layout()
+        return lay_out(
+            self.streams.map, width=c.width, height=c.height, goals=goals, hazards=hazards,
+            size=size, gap=gap, what=f"{self.hazard_kind}s", settings=c.layout_settings(),
+            **self._layout_readings(),
+        )
+
+    def _layout_readings(self) -> dict[str, Any]:
+        """The readings of SPEC 5 that change how the map is laid out (``lay_out``'s
+        ``starts``, ``avoid_goals``); none by default."""
+        return {}
 
     def _start(self, cells: tuple[Cell, ...] | None, goals: Sequence[int | None] | None) -> None:
         """Set the world's own fields once the board is there: agents, goals, points, hp.
@@ -117,9 +133,11 @@ class GridWorld:
         """
         raise NotImplementedError
 
-    def _counts(self) -> tuple[int, int]:
-        """The configuration's number of goal cells and of hazards."""
-        raise NotImplementedError
+    @classmethod
+    def drawn_goal(cls, agent: int, goals: Collection[int]) -> int | None:
+        """The goal of ``agent`` on a drawn map that names none: goal number ``agent`` if
+        the map has it (O-RESCHU), else None; a world whose user draws goals says None."""
+        return agent if agent in goals else None
 
     def act(self, agent: int, move: str) -> None:
         """Execute ``move`` for ``agent`` (see the world's own docstring)."""
@@ -173,7 +191,7 @@ class GridWorld:
         as in :meth:`reset`. ``seed`` seeds the user, respawns and fights.
         """
         config = self.config
-        goal_count, hazard_count = self._counts()
+        goal_count, hazard_count, _, _ = config.layout()
         drawn = (board.width, board.height, len(board.goal_cells), len(board.hazards))
         wanted = (config.width, config.height, goal_count, hazard_count)
         if drawn != wanted:

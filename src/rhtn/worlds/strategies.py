@@ -1,17 +1,25 @@
-"""Which repair an Adaptive variant uses, and the repair procedure a world builds from it.
+"""Repair strategies: which repair an Adaptive variant uses, as objects a world builds from.
 
-A :class:`Strategy` names the repair (``greedy``: the paper's, SPEC 2; ``plan``:
-:mod:`rhtn.worlds.planning`; ``wait``: :mod:`rhtn.worlds.patience`), how far the agent
-looks ahead (the greedy repair projects its alternatives that far) and a patient
-agent's bound. Each world builds one HTN domain per strategy
-(:meth:`rhtn.worlds.GridWorld.domain_for`); the paper's agents all use the default one.
+A repair strategy builds the repair procedure a world's domain registers for
+``repair_state`` and ``repair_effect``:
+
+- :class:`GreedyRepair`: the paper's (SPEC 2), :func:`~rhtn.worlds.navigation.steer_around`;
+- :class:`PlanRepair`: the first step of a shortest safe path (:mod:`rhtn.worlds.planning`);
+- :class:`WaitRepair`: ``PlanRepair`` that waits beside a covered goal for at most
+  ``patience`` ticks (:mod:`rhtn.worlds.patience`).
+
+A :class:`Strategy` is a repair strategy and how far the agent looks ahead (the greedy
+repair projects its alternatives that far). Each world builds one HTN domain per
+strategy (:meth:`rhtn.worlds.GridWorld.domain_for`); the paper's agents all use the
+default one. A repair of one's own is any object with the :class:`RepairStrategy`
+methods, registered with a variant (:mod:`rhtn.worlds.variants`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, field
+from typing import Any, Protocol
 
 from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
@@ -24,32 +32,186 @@ from rhtn.worlds.patience import DEFAULT_PATIENCE, wait_beside
 from rhtn.worlds.planning import plan_around
 from rhtn.worlds.readings import NavigationReadings, ReadingMemory
 
-#: The repairs a strategy may name.
-REPAIRS: tuple[str, ...] = ("greedy", "plan", "wait")
-
 Before = Callable[[Discrepancy, GridState], Abandon | None]
+"""A world's own check that may abandon before the repair runs (MONSTER's Coward)."""
+
+RepairProcedure = Callable[[Discrepancy, GridState, Sequence[Task]], Any]
+"""What a domain registers with ``repair_state`` and ``repair_effect``."""
+
+
+class RepairStrategy(Protocol):
+    """A repair an Adaptive variant uses: hashable (one domain is built per strategy).
+
+    A repair with settings of its own (:class:`WaitRepair`'s ``patience``) is a
+    dataclass: a variant changes them with :func:`dataclasses.replace`. ``waits`` True
+    gives the agent's domain the ``stay`` action.
+    """
+
+    @property
+    def name(self) -> str:
+        """The repair's name (``"greedy"``)."""
+        ...
+
+    @property
+    def waits(self) -> bool:
+        """True when the agent may ``stay``."""
+        ...
+
+    def procedure(
+        self,
+        domain: Domain,
+        lookahead: int,
+        *,
+        p: float,
+        hazard: str,
+        before: Before | None,
+        readings: NavigationReadings,
+        memory: ReadingMemory | None,
+    ) -> RepairProcedure:
+        """The repair procedure for ``domain``: the agent looks ``lookahead`` actions ahead,
+        ``p`` is the world's respawn probability, ``hazard`` the name of its hazards,
+        ``readings`` and ``memory`` SPEC 5's readings of the repair and the world's memory."""
+        ...
+
+    def options(self) -> dict[str, Any]:
+        """The repair's own settings a trace records (``{"patience": 20}``), if any."""
+        ...
+
+
+def _checked(before: Before | None, repair: RepairProcedure) -> RepairProcedure:
+    """``repair``, after the world's own check ``before`` (when there is one) had its say."""
+    if before is None:
+        return repair
+
+    def checked(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
+        verdict = before(discrepancy, state)
+        return verdict if verdict is not None else repair(discrepancy, state, tasks)
+
+    return checked
+
+
+@dataclass(frozen=True, slots=True)
+class GreedyRepair:
+    """The paper's repair (SPEC 2): the safe move closest to the goal."""
+
+    name: str = field(default="greedy", init=False)
+    waits: bool = field(default=False, init=False)
+
+    def procedure(
+        self,
+        domain: Domain,
+        lookahead: int,
+        *,
+        p: float,
+        hazard: str,
+        before: Before | None,
+        readings: NavigationReadings,
+        memory: ReadingMemory | None,
+    ) -> RepairProcedure:
+        """:func:`~rhtn.worlds.navigation.steer_around`, projecting ``lookahead`` ahead."""
+
+        def greedy(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
+            return steer_around(domain, discrepancy, state, tasks, lookahead=lookahead,
+                                readings=readings, memory=memory)
+
+        return _checked(before, greedy)
+
+    def options(self) -> dict[str, Any]:
+        """None: the greedy repair has no settings of its own."""
+        return {}
+
+
+@dataclass(frozen=True, slots=True)
+class PlanRepair:
+    """The plan-based repair: the first step of a shortest safe path; stops when boxed in."""
+
+    name: str = field(default="plan", init=False)
+    waits: bool = field(default=False, init=False)
+
+    def procedure(
+        self,
+        domain: Domain,
+        lookahead: int,
+        *,
+        p: float,
+        hazard: str,
+        before: Before | None,
+        readings: NavigationReadings,
+        memory: ReadingMemory | None,
+    ) -> RepairProcedure:
+        """:func:`~rhtn.worlds.planning.plan_around` (it looks along the whole path)."""
+        order = readings.step_order
+
+        def plan(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
+            return plan_around(domain, discrepancy, state, tasks, hazard=hazard, order=order)
+
+        return _checked(before, plan)
+
+    def options(self) -> dict[str, Any]:
+        """None: the plan-based repair has no settings of its own."""
+        return {}
+
+
+@dataclass(frozen=True, slots=True)
+class WaitRepair:
+    """``PlanRepair`` that waits beside a covered goal for at most ``patience`` ticks."""
+
+    patience: int = DEFAULT_PATIENCE
+    name: str = field(default="wait", init=False)
+    waits: bool = field(default=True, init=False)
+
+    def __post_init__(self) -> None:
+        if type(self.patience) is not int or self.patience < 0:
+            raise ConfigError(f"patience must be a whole number >= 0, not {self.patience!r}")
+
+    def procedure(
+        self,
+        domain: Domain,
+        lookahead: int,
+        *,
+        p: float,
+        hazard: str,
+        before: Before | None,
+        readings: NavigationReadings,
+        memory: ReadingMemory | None,
+    ) -> RepairProcedure:
+        """:func:`~rhtn.worlds.patience.wait_beside`, which runs ``before`` itself when it
+        does not wait."""
+        patience = self.patience
+        order = readings.step_order
+
+        def patient(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
+            return wait_beside(domain, discrepancy, state, tasks, patience=patience, p=p,
+                               hazard=hazard, before=before, order=order)
+
+        return patient
+
+    def options(self) -> dict[str, Any]:
+        """``{"patience": ticks}``."""
+        return {"patience": self.patience}
 
 
 @dataclass(frozen=True, slots=True)
 class Strategy:
-    """A repair, the agent's lookahead, and a patient agent's bound of ticks.
+    """A repair strategy and the agent's lookahead.
 
     ``Strategy()`` is the paper's Adaptive: the greedy repair, one action ahead.
     """
 
-    repair: str = "greedy"
+    repair: RepairStrategy = GreedyRepair()
     lookahead: int = 1
-    patience: int = DEFAULT_PATIENCE
 
     def __post_init__(self) -> None:
-        if self.repair not in REPAIRS:
-            raise ConfigError(
-                f"unknown repair {self.repair!r}; choose one of {', '.join(REPAIRS)}"
-            )
         if type(self.lookahead) is not int or self.lookahead < 1:
             raise ConfigError(f"lookahead must be a whole number >= 1, not {self.lookahead!r}")
-        if type(self.patience) is not int or self.patience < 0:
-            raise ConfigError(f"patience must be a whole number >= 0, not {self.patience!r}")
+
+    def agent_options(self) -> dict[str, Any]:
+        """What a trace records of the agent beyond its variant's name: the lookahead when
+        it is not the paper's, or when the repair has settings of its own, and those."""
+        own = self.repair.options()
+        if self.lookahead == 1 and not own:
+            return {}
+        return {"lookahead": self.lookahead, **own}
 
 
 def repair_procedure(
@@ -61,7 +223,7 @@ def repair_procedure(
     before: Before | None = None,
     readings: NavigationReadings | None = None,
     memory: ReadingMemory | None = None,
-) -> Callable[[Discrepancy, GridState, Sequence[Task]], Any]:
+) -> RepairProcedure:
     """The repair procedure of ``strategy`` for ``domain``, for repair_state and repair_effect.
 
     ``p`` is the world's respawn probability (a patient agent waits only when hazards
@@ -69,25 +231,7 @@ def repair_procedure(
     abandon first (the reading ``abandon_covered_goal``: MONSTER's Coward). ``readings``
     and ``memory`` are SPEC 5's readings of the greedy repair and the world's memory.
     """
-    kind = strategy.repair
-    order = (readings or NavigationReadings()).step_order
-    if kind == "wait":
-        patience = strategy.patience
-
-        def patient(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
-            return wait_beside(domain, discrepancy, state, tasks, patience=patience, p=p,
-                               hazard=hazard, before=before, order=order)
-
-        return patient
-
-    def repair(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
-        if before is not None:
-            verdict = before(discrepancy, state)
-            if verdict is not None:
-                return verdict
-        if kind == "plan":
-            return plan_around(domain, discrepancy, state, tasks, hazard=hazard, order=order)
-        return steer_around(domain, discrepancy, state, tasks, lookahead=strategy.lookahead,
-                            readings=readings, memory=memory)
-
-    return repair
+    return strategy.repair.procedure(
+        domain, strategy.lookahead, p=p, hazard=hazard, before=before,
+        readings=readings or NavigationReadings(), memory=memory,
+    )

@@ -1,4 +1,4 @@
-"""The agent variants by name: the paper's three, and two beyond it.
+"""The agent variants by name: the paper's three, two beyond it, and any plugin's.
 
 =================  ==============================================================
 ``compliant``      ignores directives (paper)
@@ -10,6 +10,12 @@
                    move, for at most ``patience`` ticks (:mod:`rhtn.worlds.patience`)
 =================  ==============================================================
 
+A :class:`Variant` is a name, a policy (what the agent does about a D-discrepancy,
+:mod:`rhtn.rebel.policies`) and a repair strategy (the repair procedure its world's
+domain registers, :mod:`rhtn.worlds.strategies`), both as objects: an episode builds
+its agents from them, nothing dispatches on the name. A third-party variant joins through
+the entry-point group ``rhtn.variants`` (:mod:`rhtn.worlds.plugins`).
+
 Every variant but Compliant is *careful*: it never knowingly makes a move that breaks a
 hard directive. How far an agent looks ahead (``lookahead``) is an option of every
 variant, given to :func:`rhtn.worlds.run_episode` beside it.
@@ -17,80 +23,121 @@ variant, given to :func:`rhtn.worlds.run_episode` beside it.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
-from types import MappingProxyType
+import dataclasses
+from dataclasses import dataclass, field
 from typing import Any
 
 from rhtn.errors import ConfigError
-from rhtn.rebel.policies import Adaptive, Compliant, Nonadaptive, Policy
-from rhtn.worlds.patience import DEFAULT_PATIENCE
-from rhtn.worlds.strategies import Strategy
+from rhtn.rebel.policies import PAPER_POLICIES, Adaptive, Policy, PolicyLike, policy_error
+from rhtn.worlds.plugins import Registry
+from rhtn.worlds.strategies import GreedyRepair, PlanRepair, RepairStrategy, Strategy, WaitRepair
 
 
-class PlanAdaptive(Adaptive):
-    """Adaptive with the plan-based repair: A(s) from shortest safe paths (paper Section 6)."""
+@dataclass(frozen=True, slots=True)
+class Variant:
+    """An agent variant: its name, its policy and its repair strategy.
 
-    name = "adaptive-plan"
-    repair = "plan"
-
-
-class PatientAdaptive(Adaptive):
-    """``adaptive-plan`` that waits beside a covered goal for at most ``patience`` ticks."""
-
-    name = "adaptive-wait"
-    repair = "wait"
-
-    def __init__(self, patience: int = DEFAULT_PATIENCE) -> None:
-        if type(patience) is not int or patience < 0:
-            raise ConfigError(f"patience must be a whole number >= 0, not {patience!r}")
-        self.patience = patience
-
-    def __repr__(self) -> str:
-        return f"PatientAdaptive(patience={self.patience})"
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, PatientAdaptive) and other.patience == self.patience
-
-    def __hash__(self) -> int:
-        return hash((PatientAdaptive, self.patience))
-
-
-#: Every variant by name, in the order tables and figures list them.
-VARIANTS: Mapping[str, Callable[[], Policy]] = MappingProxyType(
-    {
-        "compliant": Compliant,
-        "nonadaptive": Nonadaptive,
-        "adaptive": Adaptive,
-        "adaptive-plan": PlanAdaptive,
-        "adaptive-wait": PatientAdaptive,
-    }
-)
-
-#: The variants beyond the paper.
-EXTENDED: tuple[str, ...] = ("adaptive-plan", "adaptive-wait")
-
-#: The variants that heed directives: under wind too, they incur no D-discrepancy.
-CAREFUL: tuple[str, ...] = ("nonadaptive", "adaptive", "adaptive-plan", "adaptive-wait")
-
-
-def variant_named(name: object, *, patience: int | None = None) -> Policy:
-    """The policy of the variant called ``name``; ``patience`` sets ``adaptive-wait``'s bound.
-
-    >>> variant_named("adaptive-wait", patience=5)
-    PatientAdaptive(patience=5)
+    Attributes:
+        name: the name tables, figures and ``--agent`` know it by.
+        policy: the variant's :class:`~rhtn.rebel.policies.Policy` class.
+        repair: the repair strategy its world's domain uses.
+        paper: True for the paper's three variants.
+        summary: one line on what it does, for listings.
     """
-    maker = VARIANTS.get(name) if isinstance(name, str) else None
-    if maker is None:
-        raise ConfigError(f"unknown agent {name!r}; choose a variant: {', '.join(VARIANTS)}")
+
+    name: str
+    policy: type[Policy]
+    repair: RepairStrategy = field(default_factory=GreedyRepair)
+    paper: bool = False
+    summary: str = ""
+
+    @property
+    def careful(self) -> bool:
+        """True when the variant heeds directives (every variant but Compliant)."""
+        return self.policy.heeds_directives
+
+    def with_options(self, **options: object) -> Variant:
+        """The variant with its repair's own settings changed (``patience=5``).
+
+        Raises :class:`ConfigError` for a setting its repair does not have, naming the
+        variants that have it.
+        """
+        own = self.repair.options()
+        for key in options:
+            if key not in own:
+                having = [v.name for v in VARIANTS.values() if key in v.repair.options()]
+                raise ConfigError(
+                    f"{key} is an option of {' and '.join(having) or 'no variant'}, "
+                    f"not of {self.name}"
+                )
+        if not options:
+            return self
+        repair: Any = self.repair  # a repair with settings is a dataclass (RepairStrategy)
+        return dataclasses.replace(self, repair=dataclasses.replace(repair, **options))
+
+
+def _first_line(policy: type[Policy]) -> str:
+    return (policy.__doc__ or "").strip().splitlines()[0]
+
+
+BUILTIN_VARIANTS: tuple[Variant, ...] = (
+    *(Variant(p.name, p, paper=True, summary=_first_line(p)) for p in PAPER_POLICIES),
+    Variant("adaptive-plan", Adaptive, PlanRepair(),
+            summary="repairs with the first step of a shortest safe path"),
+    Variant("adaptive-wait", Adaptive, WaitRepair(),
+            summary="adaptive-plan that waits beside a covered goal, for at most patience ticks"),
+)
+"""rhtn's own variants, in the order tables and figures list them."""
+
+VARIANTS: Registry[Variant] = Registry("agent", "rhtn.variants", Variant, BUILTIN_VARIANTS)
+"""Read-only: variant name -> :class:`Variant`, rhtn's own first, then the plugins'."""
+
+EXTENDED: tuple[str, ...] = tuple(v.name for v in BUILTIN_VARIANTS if not v.paper)
+"""rhtn's own variants beyond the paper."""
+
+CAREFUL: tuple[str, ...] = tuple(v.name for v in BUILTIN_VARIANTS if v.careful)
+"""rhtn's own variants that heed directives: under wind too, they incur no D-discrepancy."""
+
+
+def variant_named(name: object, *, patience: int | None = None) -> Variant:
+    """The variant called ``name``; ``patience`` sets ``adaptive-wait``'s bound.
+
+    >>> variant_named("adaptive-wait", patience=5).repair
+    WaitRepair(patience=5, name='wait', waits=True)
+    """
+    variant = VARIANTS.named(name, "choose a variant:")
+    return variant if patience is None else variant.with_options(patience=patience)
+
+
+@dataclass(frozen=True, slots=True)
+class Chosen:
+    """What an ``agent`` argument amounts to: the name records carry, the policy, the strategy."""
+
+    name: str
+    policy: Policy
+    strategy: Strategy
+
+
+def choose(agent: PolicyLike, *, patience: int | None = None, lookahead: int = 1) -> Chosen:
+    """The variant an ``agent`` argument names: a variant's name, a Policy class or object.
+
+    A Policy of a registered variant (``Adaptive()``) gets that variant's repair; a
+    Policy of one's own gets the paper's greedy repair. ``patience`` is refused for a
+    Policy: it is a setting of a variant's repair. Raises :class:`ConfigError` for
+    anything else, a bad ``patience`` or a bad ``lookahead``.
+    """
+    if isinstance(agent, str):
+        variant = variant_named(agent, patience=patience)
+        return Chosen(variant.name, variant.policy(), Strategy(variant.repair, lookahead))
+    if isinstance(agent, type) and issubclass(agent, Policy):
+        agent = agent()
+    if not isinstance(agent, Policy):
+        raise ConfigError(policy_error(agent, VARIANTS))
     if patience is not None:
-        if maker is not PatientAdaptive:
-            raise ConfigError(f"patience is an option of adaptive-wait, not of {name}")
-        return PatientAdaptive(patience)
-    return maker()
-
-
-def strategy_of(policy: Policy, lookahead: int = 1) -> Strategy:
-    """The repair strategy ``policy`` uses, looking ``lookahead`` actions ahead."""
-    repair: Any = getattr(policy, "repair", "greedy")
-    patience = getattr(policy, "patience", DEFAULT_PATIENCE)
-    return Strategy(repair, lookahead, patience)
+        raise ConfigError("patience goes with an agent named adaptive-wait, not a Policy")
+    repair: RepairStrategy = GreedyRepair()
+    for variant in VARIANTS.values():
+        if variant.name == agent.name and type(agent) is variant.policy:
+            repair = variant.repair
+            break
+    return Chosen(agent.name, agent, Strategy(repair, lookahead))
