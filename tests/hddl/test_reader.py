@@ -90,7 +90,7 @@ def test_methods_keep_declaration_order_preconditions_and_constraints():
     assert [m.name for m in d.methods_of("goto")] == ["m-goto-here", "m-goto-step"]
     here, step = d.methods_of("goto")
     assert here.subtasks == () and here.constraints == TRUE
-    assert step.constraints == Not(Equal("?to", "?via"))
+    assert step.constraints == Not(Equal("?to", "?from"))
     assert [s.name for s in step.subtasks] == ["walk", "goto"]
     assert step.subtasks[0].id is None
 

@@ -69,6 +69,9 @@ class Domain:
         self.repair_state_fn: Callable[..., Any] | None = None
         self.repair_effect_fn: Callable[..., Any] | None = None
         self.format_task: TaskFormatter = task_formatter or format_task
+        # Recursive tasks the planner does not decompose again on their own branch in an
+        # equal state (see rhtn.htn.planner.find_plan); empty: no such pruning.
+        self.revisit_tasks: frozenset[str] = frozenset()
 
     def __repr__(self) -> str:
         return (

@@ -36,8 +36,9 @@ Cell = tuple[Task, Any, Any]
 Accept = Callable[[Task, Any, Any], bool]
 """``accept(action, projected state, rest of the task list) -> bool`` (see seek_first_action)."""
 
-Node = tuple[Task, "str | None", Any, int]
-"""A decomposition-tree node: ``(task, method name or None for an action, parent, serial)``."""
+Node = tuple[Task, "str | None", Any, int, Any]
+"""A decomposition-tree node: ``(task, method name or None for an action, parent, serial,
+mark)``; ``mark`` is None unless the domain prunes revisits (see :func:`find_plan`)."""
 
 
 
@@ -126,7 +127,10 @@ def find_plan(
     Returns ``[]`` when there is nothing to do and ``None`` when no plan exists. Methods
     are tried in registration order with full chronological backtracking; a method that
     returns an iterator of subtask lists has its decompositions tried one at a time, in
-    the order it yields them, before the task's next method. Raises
+    the order it yields them, before the task's next method. A compound task named in
+    ``domain.revisit_tasks`` is not decomposed when the same task (same arguments) is
+    already being decomposed in an equal state higher on the same branch: that branch
+    loops without progress (HyperTensioN's "dejavu"; states must be hashable). Raises
     :class:`~rhtn.errors.BudgetExceeded` when ``max_expansions`` (task expansions) or
     ``time_limit`` (seconds) runs out, and :class:`~rhtn.errors.DomainError` on a
     malformed domain.
@@ -214,6 +218,8 @@ def _search(
 ) -> Any:
     actions = domain.actions
     methods = domain.methods
+    # Recursive tasks not to decompose again on their own branch in the same state.
+    revisit = domain.revisit_tasks
     state_type = type(state)
     max_expansions = check_max_expansions(max_expansions)
     time_limit = check_time_limit(time_limit)
@@ -261,12 +267,13 @@ def _search(
                     if not first_action_only:
                         plan.append(task)
                         if track_tree:
-                            nodes.append((task, None, parent, serial))
+                            nodes.append((task, None, parent, serial, None))
                         state = new_state
                         cells = rest
                         continue
                     if accept is None or accept(task, new_state, rest):
-                        return task, new_state, rest, (task, None, parent, serial), expansions
+                        return (task, new_state, rest, (task, None, parent, serial, None),
+                                expansions)
                     # Refused by ``accept``: backtrack as if the action were not applicable.
                 resume = _backtrack(choices)
                 if resume is None:
@@ -279,10 +286,31 @@ def _search(
             if task_methods is None:
                 raise _undeclared(domain, task, parent)
             index = 0
+            mark = None
+            if revisit:
+                # The mark chain links the guarded ancestors on this branch: (task, state
+                # hash, state, next mark up). Seeing this task in this state there again
+                # means a loop that made no progress: no method is tried (HyperTensioN's
+                # dejavu).
+                mark = parent[4] if parent is not None and parent[3] == serial else None
+                if name in revisit:
+                    key = hash(state)
+                    seen = mark
+                    while seen is not None:
+                        if seen[1] == key and seen[0] == task and seen[2] == state:
+                            index = len(task_methods)
+                            break
+                        seen = seen[3]
+                    mark = (task, key, state, mark)
         else:
             task, parent, rest, index, pending = resume
             resume = None
             task_methods = methods[task[0]]
+            mark = None
+            if revisit:
+                mark = parent[4] if parent is not None and parent[3] == serial else None
+                if task[0] in revisit:
+                    mark = (task, hash(state), state, mark)
             if pending is not None:
                 # A method that yields its decompositions lazily: its next one comes before
                 # the task's next method.
@@ -299,7 +327,8 @@ def _search(
                     choices.append((task, parent, rest, state, len(plan), len(nodes), index,
                                     pending))
                     node = (task, method.name,
-                            parent if parent is None or parent[3] == serial else None, serial)
+                            parent if parent is None or parent[3] == serial else None, serial,
+                            mark)
                     if track_tree:
                         nodes.append(node)
                     cells = _push_subtasks(subtasks, node, rest, method, task)
@@ -345,7 +374,7 @@ def _search(
             # Online, a node never points at an earlier decision's nodes: memory stays bounded
             # however long the agent runs.
             node = (task, method.name, parent if parent is None or parent[3] == serial else None,
-                    serial)
+                    serial, mark)
             if track_tree:
                 nodes.append(node)
             new_cells = rest
@@ -435,7 +464,7 @@ def _build_tree(nodes: list[Node]) -> list[TreeNode]:
     roots: list[TreeNode] = []
     made: dict[int, TreeNode] = {}
     for node in nodes:
-        task, method, parent, _ = node
+        task, method, parent = node[0], node[1], node[2]
         tree_node = TreeNode(task, method)
         made[id(node)] = tree_node
         if parent is None:

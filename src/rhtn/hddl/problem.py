@@ -1,0 +1,102 @@
+"""An HDDL planning problem ready to plan: the models, the compiled domain, state and tasks.
+
+>>> problem = load("domain.hddl", "p01.hddl")                        # doctest: +SKIP
+>>> plan = rhtn.find_plan(problem.domain, problem.state, problem.tasks)  # doctest: +SKIP
+>>> [problem.name_task(a) for a in plan]                              # doctest: +SKIP
+['drive truck_0 city_loc_2 city_loc_1', ...]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from rhtn.errors import HDDLError
+from rhtn.hddl.compiler import State, compile_problem, is_synthetic
+from rhtn.hddl.conditions import Layout
+from rhtn.hddl.model import Atom, DomainModel, Formula, ProblemModel
+from rhtn.hddl.reader import read_domain, read_problem
+from rhtn.htn.domain import Domain
+from rhtn.htn.tasks import Task
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A read and compiled HDDL problem.
+
+    Attributes:
+        domain_model: the domain as read (:class:`~rhtn.hddl.model.DomainModel`).
+        model: the problem as read (:class:`~rhtn.hddl.model.ProblemModel`).
+        domain: the compiled :class:`rhtn.Domain`; its tasks take object ids (ints).
+        state: the initial :class:`~rhtn.hddl.compiler.State`.
+        tasks: the initial task list: ``("__top__",)`` for the problem's ``:htn`` and
+            ``("__goal__",)`` when it has a goal (both synthetic, see
+            :mod:`rhtn.hddl.compiler`).
+        goal: the goal formula (TRUE when there is none).
+        objects: object names by id.
+        layout: where the compiled state keeps each predicate's facts.
+    """
+
+    domain_model: DomainModel
+    model: ProblemModel
+    domain: Domain
+    state: State
+    tasks: list[Task]
+    goal: Formula
+    objects: tuple[str, ...]
+    layout: Layout = field(repr=False, compare=False)
+
+    def name_task(self, task: Task) -> str:
+        """A task or action as HDDL writes it, without parentheses: ``drive truck_0 a b``."""
+        names = self.objects
+        return " ".join((task[0], *(names[i] for i in task[1:])))
+
+    def facts(self, state: State | None = None) -> list[Atom]:
+        """The facts of ``state`` (default: the initial one), static ones included, sorted."""
+        state = self.state if state is None else state
+        compiled = self.layout
+        out: list[Atom] = []
+        for predicate, index in compiled.table.items():
+            out.extend(Atom(predicate, tuple(self.objects[i] for i in f)) for f in state[index])
+        for predicate, facts in compiled.static.items():
+            out.extend(Atom(predicate, tuple(self.objects[i] for i in f)) for f in facts)
+        return sorted(out, key=lambda a: (a.predicate, a.args))
+
+    @staticmethod
+    def is_synthetic(name: str) -> bool:
+        """True for a task the compiler added (``__top__``, ``__goal__``, binders)."""
+        return is_synthetic(name)
+
+
+def parse_problem(
+    text: str, domain: DomainModel, filename: str = "<problem>", *, dejavu: bool = True
+) -> Problem:
+    """Read an HDDL problem of ``domain`` (a :class:`DomainModel`) and compile it."""
+    model = read_problem(text, domain, filename)
+    return build(domain, model, dejavu=dejavu)
+
+
+def build(domain: DomainModel, model: ProblemModel, *, dejavu: bool = True) -> Problem:
+    """Compile read models into a :class:`Problem` (``dejavu=False``: no revisit pruning)."""
+    compiled = compile_problem(domain, model, dejavu=dejavu)
+    return Problem(domain, model, compiled.domain, compiled.state, compiled.tasks,
+                   model.goal, compiled.objects, compiled.layout)
+
+
+def load(domain_path: str | Path, problem_path: str | Path, *, dejavu: bool = True) -> Problem:
+    """Read an HDDL domain file and problem file and compile them into a :class:`Problem`.
+
+    Raises :class:`~rhtn.errors.HDDLError` (naming the file and line) on bad input,
+    including a file that cannot be read.
+    """
+    domain_text = _read(domain_path)
+    problem_text = _read(problem_path)
+    domain = read_domain(domain_text, str(domain_path))
+    return parse_problem(problem_text, domain, str(problem_path), dejavu=dejavu)
+
+
+def _read(path: str | Path) -> str:
+    try:
+        return Path(path).read_text(encoding="utf-8", errors="replace")
+    except OSError as err:
+        raise HDDLError(f"cannot read the file: {err.strerror or err}", str(path)) from None

@@ -1,0 +1,73 @@
+"""The compiled HDDL problem: exact plans of a hand-written domain, static facts, dejavu."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import rhtn
+from rhtn.hddl import load, parse_domain, parse_problem
+
+FILES = Path(__file__).parent / "files"
+COURIER = (FILES / "courier-domain.hddl", FILES / "courier-problem.hddl")
+
+
+def plan_of(problem: rhtn.hddl.Problem) -> list[str] | None:
+    plan = rhtn.find_plan(problem.domain, problem.state, problem.tasks)
+    return None if plan is None else [problem.name_task(a) for a in plan]
+
+
+def test_courier_plan_is_exact():
+    # The map:  hq - a - b - c   (p1 at b goes to c; p2 at a goes to a free ?where,
+    # and the goal wants it at hq, so ?where = hq is the binding that survives).
+    assert plan_of(load(*COURIER)) == [
+        "walk hq a", "walk a b", "pick p1 b", "walk b c", "drop p1 c",
+        "walk c b", "walk b a", "pick p2 a", "walk a hq", "drop p2 hq",
+    ]
+
+
+def test_static_predicates_stay_out_of_the_state():
+    problem = load(*COURIER)
+    assert "road" not in problem.layout.table
+    assert set(problem.layout.table) == {"at", "here", "holding", "free"}
+    assert len(problem.state) == 4
+
+
+def test_facts_names_every_fact_of_a_state():
+    problem = load(*COURIER)
+    facts = {(a.predicate, a.args) for a in problem.facts()}
+    assert ("road", ("hq", "a")) in facts and ("here", ("hq",)) in facts
+    assert len(facts) == 11
+
+
+def test_recursive_tasks_are_marked_for_revisit_pruning():
+    assert load(*COURIER).domain.revisit_tasks == {"goto"}
+    assert load(*COURIER, dejavu=False).domain.revisit_tasks == frozenset()
+
+
+def test_without_dejavu_the_walk_back_and_forth_never_ends():
+    problem = load(*COURIER, dejavu=False)
+    with pytest.raises(rhtn.BudgetExceeded):
+        rhtn.find_plan(problem.domain, problem.state, problem.tasks, max_expansions=20_000)
+
+
+def test_an_unreachable_goal_exhausts_the_search():
+    text = (FILES / "courier-problem.hddl").read_text().replace("(at p2 hq)", "(at cart c)")
+    domain = parse_domain((FILES / "courier-domain.hddl").read_text())
+    assert plan_of(parse_problem(text, domain)) is None
+
+
+def test_the_online_agent_decides_on_a_compiled_problem():
+    # Online, each decision commits to the first applicable action; only the first one is
+    # pinned here, since without lookahead the courier may walk back and forth.
+    problem = load(*COURIER)
+    agent = rhtn.Agent(problem.domain, rhtn.Compliant(), name="courier", tasks=problem.tasks)
+    decision = agent.decide(problem.state)
+    assert decision.action is not None
+    assert problem.name_task(decision.action) == "walk hq a"
+
+
+def test_a_file_that_cannot_be_read_is_an_hddl_error(tmp_path):
+    with pytest.raises(rhtn.hddl.HDDLError, match="cannot read the file"):
+        load(tmp_path / "missing.hddl", COURIER[1])
