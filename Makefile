@@ -1,35 +1,39 @@
-# The two commands of the README: `make reproduce` and `make test`. Both create .venv.
+# The two commands of the README: `make reproduce` and `make test`. Both create .venv and
+# install only what they run: reproduce the plot extra, test the test extra (the Ray
+# tests skip without Ray: `make test TEST_EXTRAS=test,ray` runs them, as .ci/run does).
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 BIN := $(VENV)/bin
-EXTRAS ?= test,envs,ray
+TEST_EXTRAS ?= test
+REPRODUCE_EXTRAS ?= plot
+LINT_EXTRAS ?= dev
 OUT ?= results
 comma := ,
-STAMP := $(BIN)/.installed-$(subst $(comma),-,$(EXTRAS))
+stamp = $(BIN)/.installed-$(subst $(comma),-,$(1))
 
 .PHONY: test reproduce lint bench clean
 
-$(STAMP): pyproject.toml
+# One stamp per set of extras; installing one set never removes another's packages.
+$(BIN)/.installed-%: pyproject.toml
 	@test -n "$(PYTHON)" || { echo "make: Python 3.11+ not found (set PYTHON=...)"; exit 1; }
-	$(PYTHON) -m venv $(VENV)
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[$(EXTRAS)]'
-	@rm -f $(BIN)/.installed-*
+	$(BIN)/python -m pip install --quiet -e '.[$(subst -,$(comma),$*)]'
 	@touch $@
 
-test: $(STAMP)
+test: $(call stamp,$(TEST_EXTRAS))
 	@# pytest exits 5 when it collects no test: that is a failure here, never a pass.
 	$(BIN)/python -m pytest; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no test"; exit 1; fi; exit $$rc
 
-reproduce: $(STAMP)
+reproduce: $(call stamp,$(REPRODUCE_EXTRAS))
 	$(BIN)/rhtn reproduce --out $(OUT)
 
-lint: $(STAMP)
+lint: $(call stamp,$(LINT_EXTRAS))
 	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/mypy
 
-bench: $(STAMP)
+bench: $(call stamp,$(TEST_EXTRAS))
 	$(BIN)/python benchmarks/bench_core.py
 
 clean:

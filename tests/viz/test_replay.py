@@ -106,6 +106,8 @@ def browser():
             "Chromium not found: the replay page's browser tests need it; on Debian or "
             "Ubuntu run `apt-get install chromium chromium-driver` (as .ci/run does)"
         )
+    pytest.importorskip("selenium", reason="the browser tests drive Chromium with selenium: "
+                        "pip install 'rhtn[test]'")
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
 

@@ -17,9 +17,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def main(args: argparse.Namespace) -> int:
     """Check the figure paths, draw the figures and print their paths; returns 0."""
     from rhtn.cli.report import figure_outputs
+    from rhtn.extras import require
     from rhtn.lab.outputs import check_outputs
     from rhtn.lab.report import draw_figures
 
+    require("plot", "rhtn plot")
     check_outputs(*figure_outputs(args.dir))
     try:
         paths = draw_figures(args.dir)

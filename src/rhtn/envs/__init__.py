@@ -18,12 +18,10 @@ from __future__ import annotations
 from importlib import import_module
 from typing import Any
 
-try:
-    import gymnasium
-except ImportError as error:  # the optional extra is missing: say how to get it
-    raise ImportError(
-        "rhtn.envs needs Gymnasium and PettingZoo: pip install 'rhtn[envs]'"
-    ) from error
+from rhtn.extras import require
+
+require("envs", "rhtn.envs")  # the optional extra is missing: say how to get it
+import gymnasium  # noqa: E402
 
 MONSTER_ID = "rhtn/Monster-v0"
 """MONSTER's Gymnasium id."""

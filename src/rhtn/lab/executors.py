@@ -120,7 +120,8 @@ def run_chunks(
     Chunks may finish in any order; ``on_rows`` runs in this process, one chunk at a time.
 
     Raises:
-        ConfigError: an unknown backend, a worker count below 1, or Ray missing.
+        ConfigError: an unknown backend or a worker count below 1.
+        MissingExtraError: the ray backend without Ray installed.
     """
     if backend not in BACKENDS:
         raise ConfigError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
@@ -218,12 +219,10 @@ def _run_ray(
     A local Ray is started for the run with ``workers`` CPUs and shut down after it; an
     already initialised Ray (or a cluster at ``ray_address``) is used as it is.
     """
-    try:
-        import ray
-    except ImportError:
-        raise ConfigError(
-            "the ray backend needs Ray: pip install 'rhtn[ray]' (or use --backend process)"
-        ) from None
+    from rhtn.extras import require
+
+    require("ray", "--backend ray")
+    import ray
     started_here = False
     if not ray.is_initialized():
         if ray_address:

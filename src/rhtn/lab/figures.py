@@ -64,6 +64,9 @@ def plot_figures(cells: Sequence[Cell], out_dir: str | Path, subtitle: str = "")
     order of :func:`rhtn.lab.measures.measures_of`). ``subtitle`` (e.g. ``"wind q =
     0.1"``) is added to every title, for figures of a configuration beyond the paper's.
     """
+    from rhtn.extras import require
+
+    require("plot", "drawing figures")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
