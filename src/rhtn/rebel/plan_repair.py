@@ -144,7 +144,14 @@ class PlanRepair:
         """repairTaskListEffect: the next decomposition whose first actions are all safe."""
         before = violations(self.domain.directives, state, discrepancy.agent)
         self._forget_ended(discrepancy.agent, before)
-        return self._backtrack(discrepancy, state, _pending(discrepancy, tasks), before, "")
+        note = ""
+        if discrepancy.depth == 1 and bindings(discrepancy.witness) <= before.get(
+            discrepancy.directive.name, frozenset()
+        ):
+            # The world broke it before this step (a recovery under way, say): the step
+            # itself breaks nothing new, so the search keeps it.
+            note = "the step breaks nothing that was not broken before it"
+        return self._backtrack(discrepancy, state, _pending(discrepancy, tasks), before, note)
 
     # -- Algorithm 1, line 28 ----------------------------------------------------------
 
