@@ -155,3 +155,21 @@ def test_bindings_and_caused_compare_violations_binding_by_binding():
     assert caused({"dry": frozenset({"B"})}, {"dry": frozenset({"B"})}) is None
     assert caused({"dry": frozenset({"B"})}, {"dry": frozenset({"B", "C"})}) == "dry"
     assert caused({}, {"dry": frozenset({"B"})}) == "dry"
+
+
+def test_the_next_binding_of_a_generator_method_is_an_alternative():
+    # One method, one decomposition per neighbour of A in alphabetical order: B, C.
+    d = rhtn.Domain("bindings")
+    d.add_action(lambda s, to: (to, s[1]), name="drive")
+
+    @d.method("go")
+    def via_any(s: State, goal: str):
+        for town in ("B", "C"):
+            yield [("drive", town), ("drive", goal)]
+
+    d.directive("dry")(lambda s, agent: s[0] if s[0] in s[1] else None)
+    install_plan_repair(d)
+    agent = rhtn.Agent(d, rhtn.Adaptive(), name="t", tasks=[("go", "D")])
+    decision = agent.decide(state("A", "B"))
+    assert decision.action == ("drive", "C")
+    assert decision.events[0].note == "the 2nd alternative tried, go(D) by via_any"
