@@ -59,7 +59,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``rhtn`` command line; returns the process exit status."""
-    parser = build_parser()
+    try:
+        parser = build_parser()  # reads the registries: a broken plugin fails here
+    except RhtnError as err:
+        print(f"rhtn: error: {err}", file=sys.stderr)
+        return 2
     args = parser.parse_args(argv)
     if not getattr(args, "run", None):
         parser.print_help()

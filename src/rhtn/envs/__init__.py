@@ -26,6 +26,9 @@ import gymnasium  # noqa: E402
 MONSTER_ID = "rhtn/Monster-v0"
 """MONSTER's Gymnasium id."""
 
+WORLD_ID = "rhtn/World-v0"
+"""The Gymnasium id of any registered world, a plugin's included: ``world=NAME``."""
+
 _EXPORTS = {
     "DirectiveCheck": "rhtn.envs.shield",
     "DirectiveShield": "rhtn.envs.shield",
@@ -35,16 +38,19 @@ _EXPORTS = {
     "Order": "rhtn.envs.driver",
     "ParallelDirectiveShield": "rhtn.envs.shield",
     "WorldDriver": "rhtn.envs.driver",
+    "WorldEnv": "rhtn.envs.world",
     "oreschu_env": "rhtn.envs.oreschu",
 }
 
-__all__ = ["MONSTER_ID", *sorted(_EXPORTS)]
+__all__ = ["MONSTER_ID", "WORLD_ID", *sorted(_EXPORTS)]
 
 
 def register() -> None:
-    """Register ``rhtn/Monster-v0`` with Gymnasium's registry (a no-op when it is there)."""
+    """Register ``rhtn/Monster-v0`` and ``rhtn/World-v0`` with Gymnasium (no-ops when there)."""
     if MONSTER_ID not in gymnasium.registry:
         gymnasium.register(id=MONSTER_ID, entry_point="rhtn.envs.monster:MonsterEnv")
+    if WORLD_ID not in gymnasium.registry:
+        gymnasium.register(id=WORLD_ID, entry_point="rhtn.envs.world:WorldEnv")
 
 
 def __getattr__(name: str) -> Any:
