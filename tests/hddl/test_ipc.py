@@ -23,7 +23,10 @@ DOMAINS = sorted(HYPERTENSION_SOLVED, key=str.lower)
 TIME_LIMIT = 10.0
 
 # Domains whose smallest problem rhtn cannot solve yet, with the reason (xfail, strict).
-NOT_YET_SOLVED: dict[str, str] = {}
+NOT_YET_SOLVED: dict[str, str] = {
+    "Freecell-Learned-ECAI-16": "depth-first search runs out of time (HyperTensioN solves 0/60)",
+    "Monroe-Partially-Observable": "depth-first search runs out of time (HyperTensioN: 0/20)",
+}
 
 
 def require_folder() -> Path:

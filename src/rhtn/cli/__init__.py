@@ -23,6 +23,7 @@ SUBCOMMANDS: tuple[tuple[str, str], ...] = (
     ("report", "rhtn.cli.report"),
     ("render", "rhtn.cli.render"),
     ("replay", "rhtn.cli.replay"),
+    ("plan", "rhtn.cli.plan"),
     ("verify", "rhtn.cli.verify"),
 )
 
