@@ -155,3 +155,14 @@ def test_a_miss_at_another_level_says_so_and_claims_no_cause():
     why = _verdict(cells, "oreschu.penalty.compliant").why
     assert "over all p the mean is 128, 8.57% below the band" in why
     assert "no cause is known" in why
+
+
+def test_a_bound_tests_the_interval_of_the_pooled_mean_not_each_p():
+    # Every p's interval reaches over 0.5, but the mean over all p is 0.49: it fails.
+    low = _cells("monster", "deaths", "compliant", [0.48, 0.5, 0.49], half=0.1)
+    v = _verdict(low, "monster.deaths.compliant")
+    assert v.status == FAILS
+    assert "95% interval of the mean over all p" in v.why and "above 0.5" in v.why
+    high = _cells("monster", "deaths", "compliant", [0.55, 0.6, 0.58], half=0.1)
+    v = _verdict(high, "monster.deaths.compliant")
+    assert v.status == HOLDS and "over all p, 95% interval" in v.measured

@@ -76,3 +76,17 @@ def test_a_single_episode_cell_has_empty_bounds_in_the_csv(tmp_path):
     row = files.summary.read_text().splitlines()[1].split(",")
     assert row[5:] == ["", "", "1"]
     assert "4 (n=1)" in files.report.read_text()
+
+
+def test_an_interval_is_clipped_to_the_measures_bounds_and_the_results_path_is_relative(
+    tmp_path,
+):
+    _fill(tmp_path, {"adaptive": 4})  # goals 4, 5, 4, 5 of 5: the t interval reaches 5.42
+    files = write_report(tmp_path)
+    with files.summary.open() as handle:
+        goals = [r for r in csv.DictReader(handle) if r["measure"] == "goals"]
+    assert goals and all(float(r["ci_high"]) == 5.0 for r in goals)
+    assert all(float(r["ci_low"]) < 4.5 for r in goals)
+    text = files.report.read_text()
+    assert "- results file: `results.sqlite`," in text
+    assert str(tmp_path) not in text

@@ -88,3 +88,34 @@ def test_summarise_groups_by_world_agent_and_p_and_skips_absent_measures():
         ("0", "goals", 5.0, 1),
         ("0.1", "goals", 2.0, 2),
     ]
+
+
+def test_an_interval_is_clipped_to_the_bounds_of_the_measure():
+    from rhtn.lab.stats import mean_ci
+
+    s = mean_ci([5, 5, 4, 5], bounds=(0, 5))
+    assert s.ci_high == 5 and s.ci_low < s.mean == 4.75
+    assert mean_ci([0, 0, 1, 0], bounds=(0, 1)).ci_low == 0
+
+
+def test_measure_bounds_come_from_the_worlds_registry():
+    from rhtn.lab.measures import measure_bounds
+
+    assert measure_bounds("oreschu", "goals") == (0, 5)
+    assert measure_bounds("monster", "gold")[1] < math.inf  # the coins of every gold cell
+    assert measure_bounds("monster", "deaths") == (0, 1)
+    assert measure_bounds("oreschu", "penalty") == (0, math.inf)
+
+
+def test_the_pooled_interval_is_that_of_every_value_together():
+    from rhtn.lab.stats import Summary, mean_ci, pooled_ci
+
+    groups = [[0, 1, 1, 0, 1], [1, 1, 0], [0, 0, 0, 1]]
+    together = mean_ci([v for g in groups for v in g])
+    pooled = pooled_ci([mean_ci(g) for g in groups])
+    assert math.isclose(pooled.mean, together.mean)
+    assert math.isclose(pooled.ci_low, together.ci_low)
+    assert math.isclose(pooled.ci_high, together.ci_high)
+    # Summaries made by hand carry no sd: it is read back from their half widths.
+    bare = [Summary(s.mean, s.ci_low, s.ci_high, s.n) for s in map(mean_ci, groups)]
+    assert math.isclose(pooled_ci(bare).ci_low, together.ci_low)

@@ -7,7 +7,8 @@ claim of a kind:
 
 - a range ("2-3"): at every p, the 95% confidence interval of the mean overlaps the
   range (the measurement is consistent with the paper's curve lying in it);
-- a bound ("over 0.5"): at every p, the interval reaches beyond the bound;
+- a bound ("over 0.5"): the 95% interval of the mean pooled over every episode at every
+  p lies entirely beyond the bound;
 - "close to x": the range x / 1.25 to x * 1.25;
 - zero ("0"): the mean is 0 at every p, which for counts means no episode had any;
 - a trend ("rising with p", "falling"): the least-squares slope of the means over p
@@ -31,7 +32,7 @@ from dataclasses import dataclass
 
 from rhtn.lab.grid import PAPER_AGENTS
 from rhtn.lab.measures import world_title
-from rhtn.lab.stats import Cell, Summary, slope_ci
+from rhtn.lab.stats import Cell, Summary, pooled_ci, slope_ci
 
 HOLDS = "holds"
 FAILS = "does not hold"
@@ -216,6 +217,23 @@ def _check_range(check: Check, series: dict[float, Summary]) -> _Outcome:
         f"the 95% interval lies {' and '.join(parts)} ({len(below) + len(above)} of "
         f"{len(series)} probabilities)",
         tuple(sorted(below + above)),
+    )
+
+
+def _check_bound(check: Check, series: dict[float, Summary]) -> _Outcome:
+    pooled = pooled_ci(list(series.values()))
+    low, high = _bounds(pooled)
+    measured = (
+        f"{_span(series)} (means over p); {_fmt(pooled.mean)} over all p, 95% interval "
+        f"{_fmt(low)}-{_fmt(high)}"
+    )
+    if low > check.low:
+        return _Outcome(True, measured, "")
+    return _Outcome(
+        False,
+        measured,
+        f"the 95% interval of the mean over all p, {_fmt(low)}-{_fmt(high)}, does not lie "
+        f"above {_fmt(check.low)}",
     )
 
 
@@ -421,8 +439,10 @@ def check_claims(cells: Sequence[Cell], claims: Sequence[Claim] = CLAIMS) -> lis
             continue
         outcomes = []
         for check in claim.checks:
-            if check.kind in ("range", "above"):
+            if check.kind == "range":
                 outcomes.append(_check_range(check, series))
+            elif check.kind == "above":
+                outcomes.append(_check_bound(check, series))
             elif check.kind == "zero":
                 outcomes.append(_check_zero(series))
             elif check.kind == "trend":

@@ -9,6 +9,7 @@ store loads without the simulators.
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -47,3 +48,19 @@ def measure_label(world: str, measure: str) -> str:
     if info is None or measure not in info.measure_keys:
         return measure
     return info.label(measure)
+
+
+def measure_bounds(world: str, measure: str) -> tuple[float, float]:
+    """The least and greatest value ``measure`` can take in an episode of ``world``.
+
+    The paper's measures (:data:`MEASURE_COLUMNS`) are counts and points, never below
+    0; the greatest is the measure's bound under the world's default configuration
+    (goals of 5, gold of 10, deaths of 1), or none. Other worlds' measures are unbounded
+    below unless their registry entry has a bound.
+    """
+    info = _info(world)
+    low = 0.0 if measure in MEASURE_COLUMNS else -math.inf
+    if info is None or measure not in info.measure_keys:
+        return low, math.inf
+    bound = info.measure(measure).bound_of(info.config())
+    return low, math.inf if bound is None else float(bound)

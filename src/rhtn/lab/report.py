@@ -21,7 +21,7 @@ from rhtn.lab.grid import PAPER_AGENTS, PAPER_WORLDS
 from rhtn.lab.measures import measure_label, measures_of, world_title
 from rhtn.lab.replicates import Tally, replicate_verdicts, reproduced_at, tally
 from rhtn.lab.stats import Cell, summarise
-from rhtn.lab.store import ResultsStore
+from rhtn.lab.store import RESULTS_FILE, ResultsStore
 
 #: The columns of ``summary.csv``, in order.
 SUMMARY_COLUMNS: tuple[str, ...] = (
@@ -200,7 +200,8 @@ def _configuration(
     directory: Path, configs: dict, meta: dict[str, str], cells: Sequence[Cell], episodes: int
 ) -> list[str]:
     lines = [
-        f"- results file: `{directory / 'results.sqlite'}`, {episodes} episodes "
+        # Relative to the report, which sits beside it: the directory may be moved.
+        f"- results file: `{RESULTS_FILE}`, {episodes} episodes "
         f"(made by {meta.get('created_by', 'an unknown rhtn')})",
         f"- base seed: {meta.get('base_seed', 'not recorded')}; the episode with index k of "
         "a world uses one world seed for every agent and every p, a hash of (base seed, "
@@ -294,7 +295,8 @@ def write_report(directory: str | Path, replicates: int | None = None) -> Report
         "",
         "How each claim is tested (fixed before any result was measured): a range holds "
         "when at every p the 95% confidence interval of the mean overlaps it; a bound "
-        'when the interval reaches beyond it; "close to x" is the range x/1.25 to '
+        "when the 95% interval of the mean pooled over every p lies beyond it; "
+        '"close to x" is the range x/1.25 to '
         'x·1.25; "0" means a mean of 0 at every p; a trend needs the 95% interval of '
         "the least-squares slope of the means over p on the claimed side of zero; "
         '"fewest", "lowest" and "highest" compare the means over all p with every '

@@ -7,7 +7,9 @@ nearly agree; t keeps small test grids honest.
 
 Edge cases: one episode gives no estimate of the spread, so its interval is undefined
 (NaN bounds; the CSV writes them empty, the figures draw no band). Zero variance gives
-an interval of width zero, which is what the formula says: every episode agreed.
+an interval of width zero, which is what the formula says: every episode agreed. An
+interval is clipped to the values the measure can take (:func:`rhtn.lab.measures.
+measure_bounds`): no mean of 4.9 goals of 5 gets an interval reaching 5.01.
 
 The t quantile is computed here, without SciPy: the exact distribution function of
 Student's t for whole degrees of freedom (Abramowitz and Stegun 26.7.3 and 26.7.4) is
@@ -22,6 +24,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from statistics import NormalDist
 from typing import Any
+
+from rhtn.lab.measures import measure_bounds
 
 # Above this many degrees of freedom the series of the exact CDF gets long and the
 # Cornish-Fisher expansion is already exact to ~1e-13.
@@ -95,6 +99,8 @@ class Summary:
     ci_low: float
     ci_high: float
     n: int
+    sd: float = math.nan
+    """The sample standard deviation (NaN when unknown or when ``n`` is 1)."""
 
     @property
     def half_width(self) -> float:
@@ -102,8 +108,15 @@ class Summary:
         return (self.ci_high - self.ci_low) / 2
 
 
-def mean_ci(values: Sequence[float], confidence: float = 0.95) -> Summary:
+def mean_ci(
+    values: Sequence[float],
+    confidence: float = 0.95,
+    bounds: tuple[float, float] = (-math.inf, math.inf),
+) -> Summary:
     """The mean of ``values`` with its Student-t ``confidence`` interval.
+
+    The interval is clipped to ``bounds``, the least and greatest values the measure can
+    take (a mean cannot lie outside them, so neither can a sensible interval).
 
     Raises:
         ValueError: ``values`` is empty.
@@ -116,7 +129,42 @@ def mean_ci(values: Sequence[float], confidence: float = 0.95) -> Summary:
         return Summary(mean, math.nan, math.nan, 1)
     variance = math.fsum((v - mean) ** 2 for v in values) / (n - 1)
     half = t_quantile(confidence, n - 1) * math.sqrt(variance / n)
-    return Summary(mean, mean - half, mean + half, n)
+    low, high = bounds
+    return Summary(mean, max(low, mean - half), min(high, mean + half), n, math.sqrt(variance))
+
+
+def pooled_ci(summaries: Sequence[Summary], confidence: float = 0.95) -> Summary:
+    """The mean of every value behind ``summaries`` together, with its t interval.
+
+    Each summary's spread is its ``sd``; a summary without one (made by hand) is read
+    back from its interval's half width, which assumes that interval was not clipped.
+
+    >>> a, b = mean_ci([0, 1, 1, 0]), mean_ci([1, 1, 1, 0])
+    >>> pooled = pooled_ci([a, b])
+    >>> pooled.mean, pooled.n, pooled == mean_ci([0, 1, 1, 0, 1, 1, 1, 0])
+    (0.625, 8, True)
+    """
+    total = sum(s.n for s in summaries)
+    if total == 0:
+        raise ValueError("the mean of no values is undefined")
+    mean = math.fsum(s.mean * s.n for s in summaries) / total
+    if total == 1:
+        return Summary(mean, math.nan, math.nan, 1)
+    squares = math.fsum(
+        (s.n - 1) * _sd(s, confidence) ** 2 + s.n * (s.mean - mean) ** 2 for s in summaries
+    )
+    sd = math.sqrt(squares / (total - 1))
+    half = t_quantile(confidence, total - 1) * sd / math.sqrt(total)
+    return Summary(mean, mean - half, mean + half, total, sd)
+
+
+def _sd(s: Summary, confidence: float) -> float:
+    """``s``'s standard deviation: its own, or read back from its interval (0 when n = 1)."""
+    if s.n < 2:
+        return 0.0
+    if not math.isnan(s.sd):
+        return s.sd
+    return s.half_width / t_quantile(confidence, s.n - 1) * math.sqrt(s.n)
 
 
 @dataclass(frozen=True, slots=True)
@@ -171,10 +219,12 @@ def summarise(
     rows: Sequence[Mapping[str, Any]],
     measures: Callable[[str], Sequence[str]],
     confidence: float = 0.95,
+    bounds: Callable[[str, str], tuple[float, float]] = measure_bounds,
 ) -> list[Cell]:
     """Mean and interval of every measure per (world, agent, p) of store rows.
 
-    ``measures(world)`` names the measures of a world. Rows are grouped by their
+    ``measures(world)`` names the measures of a world, ``bounds(world, measure)`` the
+    values a measure can take, which clip its intervals. Rows are grouped by their
     ``world``, ``agent`` and ``p`` (canonical text); a measure a row lacks (NULL) is left
     out of that cell. Cells come sorted by world, agent, p, then measure order.
     """
@@ -188,5 +238,6 @@ def summarise(
         for measure in measures(world):
             values = [float(r[measure]) for r in members if r.get(measure) is not None]
             if values:
-                cells.append(Cell(world, agent, p, measure, mean_ci(values, confidence)))
+                summary = mean_ci(values, confidence, bounds(world, measure))
+                cells.append(Cell(world, agent, p, measure, summary))
     return cells
