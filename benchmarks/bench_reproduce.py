@@ -11,12 +11,19 @@ episodes, base seed 0):
 
 Each is timed as wall-clock seconds and as CPU seconds (this process and its children),
 best of ``--repeat`` runs. Run: ``.venv/bin/python benchmarks/bench_reproduce.py``; it
-prints a Markdown table for BENCHMARKS.md.
+prints a Markdown table for BENCHMARKS.md, whose last column is the sweep/floor ratio.
+
+With ``--end-to-end`` it then times ``rhtn reproduce`` itself, serially, on
+``--replicates`` seed sets (default 5, the command's default) into a fresh directory,
+against the same replicates' sweeps alone (:func:`rhtn.lab.replicates.run_replicates`,
+no report), and a second ``rhtn reproduce`` on the finished directory: the end-to-end /
+sweep ratio, and what a rerun costs when nothing changed.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import resource
 import sys
@@ -29,7 +36,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from direct_loop import direct_episode
 from rhtn import run_episode
+from rhtn.cli import main as rhtn_main
 from rhtn.lab.grid import Grid, paper_grid
+from rhtn.lab.replicates import run_replicates
 from rhtn.lab.sweep import run_sweep
 
 
@@ -66,6 +75,48 @@ def _sweep(grid: Grid, backend: str, workers: int) -> Callable[[], object]:
     return run
 
 
+def _replicate_sweeps(replicates: int) -> Callable[[], object]:
+    """The sweeps of ``rhtn reproduce``'s replicates alone, serial, into a fresh directory."""
+
+    def run() -> object:
+        with tempfile.TemporaryDirectory() as out:
+            return run_replicates(paper_grid, out, replicates, backend="serial", workers=1)
+
+    return run
+
+
+def _reproduce(out: str, replicates: int) -> int:
+    """``rhtn reproduce --out OUT --replicates R --backend serial``, its output dropped."""
+    argv = ["reproduce", "--out", out, "--replicates", str(replicates), "--backend", "serial"]
+    with open(os.devnull, "w") as sink, contextlib.redirect_stdout(sink):
+        return rhtn_main(argv)
+
+
+def end_to_end(replicates: int, repeat: int) -> None:
+    """Time reproduce end to end, its sweeps alone, and a rerun; print the table."""
+    best: dict[str, tuple[float, float]] = {}
+
+    def keep(name: str, timed: tuple[float, float]) -> None:
+        if name not in best or timed[1] < best[name][1]:
+            best[name] = timed
+
+    for _ in range(repeat):
+        keep("sweeps alone", _timed(_replicate_sweeps(replicates)))
+        with tempfile.TemporaryDirectory() as out:
+            keep("rhtn reproduce, end to end", _timed(lambda o=out: _reproduce(o, replicates)))
+            keep("rhtn reproduce again, nothing changed",
+                 _timed(lambda o=out: _reproduce(o, replicates)))
+    sweeps_cpu = best["sweeps alone"][1]
+    print()
+    print(f"{replicates} replicates of the paper's grid, serial; best of {repeat} by CPU; "
+          f"load {os.getloadavg()[0]:.2f}")  # fmt: skip
+    print()
+    print("| variant | wall s | CPU s | CPU / sweeps alone |")
+    print("| --- | ---: | ---: | ---: |")
+    for name, (wall, cpu) in best.items():
+        print(f"| {name} | {wall:.2f} | {cpu:.2f} | {cpu / sweeps_cpu:.2f} |")
+
+
 def _same_measures(grid: Grid) -> int:
     """How many episodes the direct loop and run_episode disagree on (should be 0)."""
     keys = ("ticks", "goals", "discrepancies", "penalty", "gold", "deaths")
@@ -82,7 +133,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3, help="runs of each; the best counts")
     parser.add_argument("--workers", type=int, default=2, help="workers of the parallel sweep")
+    parser.add_argument("--end-to-end", action="store_true",
+                        help="also time rhtn reproduce against its sweeps alone")
+    parser.add_argument("--replicates", type=int, default=5,
+                        help="replicates of the end-to-end part (default 5)")
+    parser.add_argument("--only-end-to-end", action="store_true",
+                        help="time only the end-to-end part")
     args = parser.parse_args()
+    if args.only_end_to_end:
+        end_to_end(args.replicates, args.repeat)
+        return
     grid = paper_grid()
     n = len(grid)
     variants = {
@@ -98,7 +158,8 @@ def main() -> None:
             if name not in best or wall < best[name][0]:
                 best[name] = (wall, cpu)
     floor, floor_cpu = best["direct loop (floor), serial"]
-    print(f"{n} episodes; {os.cpu_count()} CPUs; best of {args.repeat}; Python "
+    print(f"{n} episodes; {os.cpu_count()} CPUs; best of {args.repeat}; load "
+          f"{os.getloadavg()[0]:.2f}; Python "
           f"{sys.version.split()[0]}")  # fmt: skip
     print()
     print("| variant | wall s | CPU s | episodes/s (wall) | wall / floor | CPU / floor |")
@@ -112,6 +173,8 @@ def main() -> None:
     print()
     print(f"direct loop vs run_episode, {len(sample)} episodes: "
           f"{_same_measures(sample)} differ in a measure")  # fmt: skip
+    if args.end_to_end:
+        end_to_end(args.replicates, args.repeat)
 
 
 if __name__ == "__main__":

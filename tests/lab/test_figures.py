@@ -48,3 +48,44 @@ def test_only_the_worlds_present_are_drawn_and_a_single_episode_draws_no_band(tm
              for p in ("0", "0.5")]  # fmt: skip
     paths = plot_figures(cells, tmp_path)
     assert [p.name for p in paths] == [figure_name("monster", "gold")]
+
+
+def _drawing(monkeypatch):
+    """Record the figures drawn from now on (still drawing them)."""
+    from rhtn.lab import figures
+
+    drawn = []
+    real = figures._draw
+
+    def spy(world, measure, subtitle, series, path):
+        drawn.append(path.name)
+        real(world, measure, subtitle, series, path)
+
+    monkeypatch.setattr(figures, "_draw", spy)
+    return drawn
+
+
+def test_a_figure_is_drawn_again_only_when_its_data_changed(tmp_path, monkeypatch):
+    plot_figures(_cells(), tmp_path)
+    drawn = _drawing(monkeypatch)
+    assert len(plot_figures(_cells(), tmp_path)) == 7 and drawn == []
+    cells = _cells()
+    cells[0] = Cell("oreschu", "compliant", "0", "goals", Summary(9.0, 8.0, 10.0, 10))
+    plot_figures(cells, tmp_path)
+    assert drawn == ["oreschu_goals.png"]
+    plot_figures(cells, tmp_path, subtitle="wind q = 0.1")
+    assert len(drawn) == 8  # another title: every figure
+
+
+def test_a_missing_or_replaced_figure_is_drawn_again(tmp_path, monkeypatch):
+    paths = plot_figures(_cells(), tmp_path)
+    drawn = _drawing(monkeypatch)
+    paths[1].unlink()
+    paths[2].write_bytes(b"not the figure")
+    plot_figures(_cells(), tmp_path)
+    assert drawn == ["oreschu_penalty.png", "oreschu_discrepancies.png"]
+    (tmp_path / ".drawn.json").write_text("{not json")
+    plot_figures(_cells(), tmp_path)
+    assert len(drawn) == 9  # an unreadable record: all drawn again
+    plot_figures(_cells(), tmp_path, redraw=True)
+    assert len(drawn) == 16

@@ -5,13 +5,22 @@ D-discrepancies. Each has x = the respawn probability p, one line per agent with
 confidence band, labelled axes, a legend and a title. matplotlib is imported here only,
 through its object API with the Agg canvas: no pyplot, so no global figure state and no
 display is ever touched.
+
+A figure is drawn only when its data changed: each PNG's key (a sha256 of everything
+drawn on it: the series, the labels, the style, matplotlib's version) is kept beside the
+figures in :data:`DRAWN_FILE`, and a figure whose file is there, the size it was written
+with, under the same key is left as it is. So a report rerun on unchanged results draws
+nothing, and does not even import matplotlib.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from rhtn.lab.grid import PAPER_AGENTS
 from rhtn.lab.measures import measure_label, measures_of, world_title
@@ -22,6 +31,10 @@ FIGURE_INCHES = (8.0, 5.6)
 FIGURE_DPI = 100
 #: The folder of the figures inside a results directory.
 FIGURES_DIR = "figures"
+#: The file, inside a figures folder, of the key and size each figure was drawn with.
+DRAWN_FILE = ".drawn.json"
+#: Raised whenever the drawing code changes what a figure looks like, to redraw them all.
+STYLE_VERSION = 1
 
 # Fixed colours, so an agent looks the same in every figure.
 _COLOURS = {
@@ -57,68 +70,132 @@ def _agent_order(agents: set[str]) -> list[str]:
     return [a for a in PAPER_AGENTS if a in agents] + sorted(agents - set(PAPER_AGENTS))
 
 
-def plot_figures(cells: Sequence[Cell], out_dir: str | Path, subtitle: str = "") -> list[Path]:
+def plot_figures(
+    cells: Sequence[Cell], out_dir: str | Path, subtitle: str = "", *, redraw: bool = False
+) -> list[Path]:
     """Draw one PNG per (world, measure) present in ``cells`` into ``out_dir``.
 
-    Returns the paths written, in the paper's order (world by world, measures in the
-    order of :func:`rhtn.lab.measures.measures_of`). ``subtitle`` (e.g. ``"wind q =
+    Returns the paths of every figure, in the paper's order (world by world, measures in
+    the order of :func:`rhtn.lab.measures.measures_of`). ``subtitle`` (e.g. ``"wind q =
     0.1"``) is added to every title, for figures of a configuration beyond the paper's.
+    A figure already drawn from the same data is kept, not drawn again (see the module
+    docstring); ``redraw`` draws every one regardless.
     """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    drawn = {} if redraw else _read_drawn(out_dir)
+    matplotlib = _matplotlib_version()
+    worlds = list(dict.fromkeys(cell.world for cell in cells))
+    paths = []
+    changed = False
+    for world in worlds:
+        for measure in measures_of(world):
+            series = [c for c in cells if c.world == world and c.measure == measure]
+            if not series:
+                continue
+            path = out_dir / figure_name(world, measure)
+            key = _figure_key(world, measure, subtitle, series, matplotlib)
+            known = drawn.get(path.name)
+            if known is None or known.get("key") != key or not _same_size(path, known):
+                _draw(world, measure, subtitle, series, path)
+                drawn[path.name] = {"key": key, "size": path.stat().st_size}
+                changed = True
+            paths.append(path)
+    if changed:
+        (out_dir / DRAWN_FILE).write_text(json.dumps(drawn, indent=1, sort_keys=True) + "\n")
+    return paths
+
+
+def _read_drawn(out_dir: Path) -> dict[str, Any]:
+    """The keys the figures in ``out_dir`` were drawn with; empty when unknown or unreadable."""
+    try:
+        drawn = json.loads((out_dir / DRAWN_FILE).read_text())
+    except (OSError, ValueError):
+        return {}
+    return drawn if isinstance(drawn, dict) else {}
+
+
+def _same_size(path: Path, known: dict[str, Any]) -> bool:
+    """True when ``path`` exists with the size it was written with (not replaced since)."""
+    try:
+        return path.stat().st_size == known.get("size")
+    except OSError:
+        return False
+
+
+def _matplotlib_version() -> str:
+    """matplotlib's version, read without importing it ("absent" when not installed: the
+    first figure to draw then says which extra to install)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("matplotlib")
+    except PackageNotFoundError:
+        return "absent"
+
+
+def _figure_key(
+    world: str, measure: str, subtitle: str, series: Sequence[Cell], matplotlib: str
+) -> str:
+    """A sha256 of everything the figure of ``series`` shows and how it is drawn."""
+    content = {
+        "style": [STYLE_VERSION, FIGURE_INCHES, FIGURE_DPI, _COLOURS, _MARKERS, _STYLES],
+        "matplotlib": matplotlib,
+        "title": [world_title(world), measure_label(world, measure), subtitle,
+                  _what_respawns(world)],
+        "series": sorted(
+            (c.agent, c.p, c.summary.mean, c.summary.ci_low, c.summary.ci_high, c.summary.n)
+            for c in series
+        ),
+    }
+    text = json.dumps(content, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _draw(world: str, measure: str, subtitle: str, series: Sequence[Cell], path: Path) -> None:
+    """Draw the figure of one (world, measure) from its cells into ``path``."""
     from rhtn.extras import require
 
     require("plot", "drawing figures")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    worlds = list(dict.fromkeys(cell.world for cell in cells))
-    written = []
-    for world in worlds:
-        for measure in measures_of(world):
-            series = [c for c in cells if c.world == world and c.measure == measure]
-            if not series:
-                continue
-            figure = Figure(figsize=FIGURE_INCHES, dpi=FIGURE_DPI)
-            FigureCanvasAgg(figure)
-            axes = figure.add_subplot()
-            for agent in _agent_order({c.agent for c in series}):
-                points = sorted((float(c.p), c.summary) for c in series if c.agent == agent)
-                xs = [x for x, _ in points]
-                means = [s.mean for _, s in points]
-                colour = _COLOURS.get(agent)
-                axes.plot(
-                    xs,
-                    means,
-                    marker=_MARKERS.get(agent, "o"),
-                    linestyle=_STYLES.get(agent, "-"),
-                    zorder=_ON_TOP.get(agent, 2),
-                    color=colour,
-                    label=agent.capitalize(),
-                )
-                banded = [(x, s) for x, s in points if not math.isnan(s.ci_low)]
-                if banded:
-                    axes.fill_between(
-                        [x for x, _ in banded],
-                        [s.ci_low for _, s in banded],
-                        [s.ci_high for _, s in banded],
-                        color=colour,
-                        alpha=0.18,
-                        linewidth=0,
-                    )
-            respawning = _what_respawns(world)
-            axes.set_xlabel(f"respawn probability p of the {respawning} (per tick)")
-            axes.set_ylabel(measure_label(world, measure))
-            where = f", {subtitle}" if subtitle else ""
-            axes.set_title(
-                f"{world_title(world)}{where}: {measure_label(world, measure)} "
-                f"(mean and 95% CI)"
+    figure = Figure(figsize=FIGURE_INCHES, dpi=FIGURE_DPI)
+    FigureCanvasAgg(figure)
+    axes = figure.add_subplot()
+    for agent in _agent_order({c.agent for c in series}):
+        points = sorted((float(c.p), c.summary) for c in series if c.agent == agent)
+        xs = [x for x, _ in points]
+        means = [s.mean for _, s in points]
+        colour = _COLOURS.get(agent)
+        axes.plot(
+            xs,
+            means,
+            marker=_MARKERS.get(agent, "o"),
+            linestyle=_STYLES.get(agent, "-"),
+            zorder=_ON_TOP.get(agent, 2),
+            color=colour,
+            label=agent.capitalize(),
+        )
+        banded = [(x, s) for x, s in points if not math.isnan(s.ci_low)]
+        if banded:
+            axes.fill_between(
+                [x for x, _ in banded],
+                [s.ci_low for _, s in banded],
+                [s.ci_high for _, s in banded],
+                color=colour,
+                alpha=0.18,
+                linewidth=0,
             )
-            axes.set_ylim(bottom=min(0.0, axes.get_ylim()[0]))
-            axes.grid(True, alpha=0.3)
-            axes.legend(title="agent")
-            figure.tight_layout()
-            path = out_dir / figure_name(world, measure)
-            figure.savefig(path, dpi=FIGURE_DPI)
-            written.append(path)
-    return written
+    respawning = _what_respawns(world)
+    axes.set_xlabel(f"respawn probability p of the {respawning} (per tick)")
+    axes.set_ylabel(measure_label(world, measure))
+    where = f", {subtitle}" if subtitle else ""
+    axes.set_title(
+        f"{world_title(world)}{where}: {measure_label(world, measure)} (mean and 95% CI)"
+    )
+    axes.set_ylim(bottom=min(0.0, axes.get_ylim()[0]))
+    axes.grid(True, alpha=0.3)
+    axes.legend(title="agent")
+    figure.tight_layout()
+    figure.savefig(path, dpi=FIGURE_DPI)
