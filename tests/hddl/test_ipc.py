@@ -2,8 +2,9 @@
 
 Every domain and problem file must load; the smallest problem of each domain (by file
 size) must be planned by ``rhtn plan`` and the plan accepted by ``rhtn verify``, each
-within its 10 s time limit. The folder is never copied into the project: without it
-(or ``$RHTN_HDDL_BENCHMARKS``) these tests skip, saying where they looked.
+within its 10 s time limit, and the plan less its last action refused. The folder is
+never copied into the project: without it (or ``$RHTN_HDDL_BENCHMARKS``) these tests
+skip, saying where they looked.
 """
 
 from __future__ import annotations
@@ -82,3 +83,9 @@ def test_the_smallest_problem_is_planned_and_verified(
     assert status == 0, f"rhtn plan {smallest.name}: exit {status}: {capsys.readouterr().err}"
     status = main(["verify", *files, str(plan)])
     assert status == 0, f"rhtn verify {smallest.name}: {capsys.readouterr().out}"
+    # The verifier must also see the plan break: drop its last action from the plan.
+    lines = plan.read_text(encoding="utf-8").splitlines()
+    root = next(index for index, line in enumerate(lines) if line.startswith("root"))
+    if lines[root - 1] != "==>":
+        plan.write_text("\n".join(lines[: root - 1] + lines[root:]) + "\n", encoding="utf-8")
+        assert main(["verify", *files, str(plan)]) == 1
