@@ -15,10 +15,11 @@ HyperTensioN's solved count from issue 11) is printed at the end as Markdown.
 
 Statuses: ``solved`` (a plan, exit 0), ``failed`` (search space exhausted, exit 1),
 ``timeout`` (exit 3 or killed at the limit), ``error`` (anything else: bad input, a
-crash; the note keeps the last line of stderr), ``skipped`` (not run: ``--give-up-after``
-gave the domain up). ``--give-up-after N`` stops a domain after N consecutive timeouts,
-on the grounds that the larger problems after them would time out too; it is off by
-default, and the table says when it was used and how many problems it skipped.
+crash with a traceback; the note keeps the last line of stderr), ``skipped`` (not run:
+``--give-up-after`` gave the domain up). ``--give-up-after N`` stops a domain after N
+consecutive timeouts, on the grounds that the larger problems after them would time out
+too; it is off by default, and the table says when it was used and how many problems it
+skipped.
 """
 
 from __future__ import annotations
@@ -60,6 +61,7 @@ CSV_FIELDS = (
     "verified",
     "note",
 )
+TRACEBACK = "Traceback (most recent call last)"
 VERIFY_TIMEOUT = 300.0  # seconds; verification is not timed, only bounded
 
 
@@ -151,6 +153,8 @@ def run_problem(problem: BenchmarkProblem, time_limit: float, workdir: Path) -> 
         return replace(base, status="timeout", seconds=time.perf_counter() - start)
     seconds = time.perf_counter() - start
     status = PLAN_EXIT.get(done.returncode, "error")
+    if TRACEBACK in done.stderr:
+        status = "error"  # an uncaught exception also exits 1: it is not "no plan"
     if status == "solved" and not plan_path.exists():
         status = "error"
         note = "exit 0 but no plan was written"
