@@ -1,21 +1,21 @@
 """The IPC total-order benchmarks, when ``../shared/hddl/ipc-total-order`` is there.
 
-Every domain and problem file must load; the smallest problem of each domain (by file
-size) must be planned by ``rhtn plan`` and the plan accepted by ``rhtn verify``, each
-within its 10 s time limit, and the plan less its last action refused. The folder is
-never copied into the project: without it (or ``$RHTN_HDDL_BENCHMARKS``) these tests
-skip, saying where they looked.
+Every domain and problem file must be read (parsed and checked; compiling all 923 would
+take minutes, so only the planned ones are compiled). The smallest problem of each
+domain (by file size) must be planned by ``rhtn plan`` and the plan accepted by ``rhtn
+verify``, each within its 10 s time limit, and the plan less its last action refused.
+The folder is never copied into the project: without it (or ``$RHTN_HDDL_BENCHMARKS``)
+these tests skip, saying where they looked.
 """
 
 from __future__ import annotations
 
-from functools import cache
 from pathlib import Path
 
 import pytest
 
 from rhtn.cli import main
-from rhtn.hddl.model import DomainModel
+from rhtn.hddl.model import TRUE
 from rhtn.hddl.reader import read_domain, read_problem
 from rhtn.hddl.suite import HYPERTENSION_SOLVED, default_root, domain_files, domains, problems
 
@@ -37,11 +37,6 @@ def require_folder() -> Path:
     return ROOT
 
 
-@cache
-def domain_model(path: Path) -> DomainModel:
-    return read_domain(path.read_text(encoding="utf-8"), filename=str(path))
-
-
 def test_the_folder_holds_the_issue_s_27_domains_and_923_problems() -> None:
     root = require_folder()
     assert domains(root) == DOMAINS
@@ -51,12 +46,14 @@ def test_the_folder_holds_the_issue_s_27_domains_and_923_problems() -> None:
 @pytest.mark.parametrize("domain", DOMAINS)
 def test_every_file_of_the_domain_loads(domain: str) -> None:
     root = require_folder()
-    for path in domain_files(root, domain):
-        domain_model(path)
+    models = {
+        path: read_domain(path.read_text(encoding="utf-8"), filename=str(path))
+        for path in domain_files(root, domain)
+    }
     for problem in problems(root, domain):
-        model = domain_model(problem.domain_path)
         text = problem.problem_path.read_text(encoding="utf-8")
-        read_problem(text, model, filename=str(problem.problem_path))
+        model = read_problem(text, models[problem.domain_path], filename=str(problem.problem_path))
+        assert model.htn is not None or model.goal != TRUE, problem.name
 
 
 @pytest.mark.parametrize(
