@@ -125,3 +125,36 @@ def test_the_trace_and_the_replay_page_in_one_file_are_refused(tmp_path, capsys)
     assert main(["run", "oreschu", "--trace", str(same), "--replay", str(same)]) == 2
     assert "--trace and --replay name the same file" in capsys.readouterr().err
     assert not same.exists()
+
+
+def test_the_summary_line_names_the_options_beyond_the_paper(capsys):
+    assert main(["run", "oreschu", "--agent", "adaptive-plan", "--lookahead", "3",
+                 "--wind", "0.1", "--gap", "0", "--seed", "1"]) == 0
+    head = capsys.readouterr().out.splitlines()[0]
+    assert head == "oreschu, adaptive-plan agent, p 0, seed 1, lookahead 3, wind 0.1, gap 0"
+
+
+def test_replay_says_what_it_wrote(tmp_path, capsys):
+    pytest.importorskip("rhtn.viz.replay")
+    page = tmp_path / "ep.html"
+    assert main(["run", "monster", "--seed", "1", "--replay", str(page)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert f"wrote {page}" in out and page.exists()
+    assert main(["run", "monster", "--seed", "1", "--replay", str(page), "--json"]) == 0
+    printed = capsys.readouterr()
+    json.loads(printed.out)  # stdout stays one JSON object
+    assert printed.err.strip() == f"wrote {page}"
+
+
+@pytest.mark.parametrize(
+    ("command", "options"),
+    [("run", ("--agent", "--p", "--seed")), ("sweep", ("--episodes", "--seed", "--p"))],
+)
+def test_help_shows_the_defaults(command, options, capsys):
+    from rhtn.cli import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command").choices[command]
+    for action in sub._actions:
+        if set(action.option_strings) & set(options):
+            assert "default" in (action.help or ""), action.option_strings

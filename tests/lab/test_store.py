@@ -140,3 +140,13 @@ def test_a_result_missing_a_measure_of_its_world_is_refused():
     with pytest.raises(Exception, match="does not know"):
         episode_row(spec, {"ticks": 3, "goals": 1, "discrepancies": 0, "gold": 5,
                            "deaths": 0, "score": 2}, "h")  # fmt: skip
+
+
+def test_the_refusal_of_another_configuration_says_how_to_continue_or_start_over(tmp_path):
+    with _store_with_rows(tmp_path, [_row()]):
+        pass
+    with ResultsStore.open(tmp_path, create=True) as store, pytest.raises(ResultsFileError) as err:
+        store.bind_world("oreschu", "h2", {"grid": 20, "zones": 12})
+    message = str(err.value)
+    assert "To add to it, sweep with the settings it was made with" in message
+    assert "to start over, use another --out directory or delete" in message

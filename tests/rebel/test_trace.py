@@ -52,3 +52,12 @@ def test_a_trace_of_decisions_alone_starts_with_an_episode_header(tmp_path):
     records = read_trace(path)
     assert records[0] == {"type": "episode", "version": 1, "domain": "corridor"}
     assert [r["type"] for r in records] == ["episode", "decision", "decision"]
+
+
+def test_an_unterminated_string_reads_without_a_doubled_at(tmp_path):
+    path = tmp_path / "t.jsonl"
+    path.write_text('{"type": "episode", "domain": "x\n')  # json: "Invalid control character at"
+    with pytest.raises(TraceError) as error:
+        read_trace(path)
+    assert "at at" not in str(error.value)
+    assert "not valid JSON (Invalid control character at column 33)" in str(error.value)

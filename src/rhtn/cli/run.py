@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -26,7 +27,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
     parser.add_argument("world", choices=tuple(WORLDS), help="the task domain")
     parser.add_argument(
-        "--agent", default="adaptive", choices=tuple(VARIANTS), help="the agent variant"
+        "--agent", default="adaptive", choices=tuple(VARIANTS),
+        help="the agent variant (default adaptive)",
     )
     add_beyond_paper_options(parser)
     parser.add_argument(
@@ -34,9 +36,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="adaptive-wait: most ticks it waits beside a covered goal (default 20)",
     )
     parser.add_argument(
-        "--p", type=float, default=0.0, help="probability a hazard respawns at each tick (0-1)"
+        "--p", type=float, default=0.0,
+        help="probability a hazard respawns at each tick (0-1; default 0)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="the episode's seed (>= 0)")
+    parser.add_argument(
+        "--seed", type=int, default=0, help="the episode's seed (>= 0; default 0)"
+    )
     parser.add_argument("--json", action="store_true", help="print the measures as one JSON object")
     parser.add_argument("--trace", metavar="FILE", help="write the JSON Lines decision trace here")
     parser.add_argument(
@@ -89,11 +94,27 @@ def main(args: argparse.Namespace) -> int:
     records = result.pop("records", None)
     if args.replay is not None:
         _write_replay(records or [], args.replay)
+        # On stderr under --json, so that stdout stays one JSON object.
+        print(f"wrote {args.replay}", file=sys.stderr if args.json else sys.stdout)
     if args.json:
         print(json.dumps(result))
     else:
-        print(_table(result, episode))
+        print(_table(result, episode, _options_text(args)))
     return 0
+
+
+def _options_text(args: argparse.Namespace) -> str:
+    """The options beyond the paper that were given, as the summary line shows them."""
+    shown = []
+    if args.lookahead != 1:
+        shown.append(f"lookahead {args.lookahead}")
+    if args.wind is not None:
+        shown.append(f"wind {args.wind:g}")
+    if args.gap is not None:
+        shown.append(f"gap {args.gap}")
+    if getattr(args, "energy_directive", False):
+        shown.append("energy directive")
+    return "".join(f", {part}" for part in shown)
 
 
 def _write_replay(records: list[dict[str, Any]], path: str) -> None:
@@ -107,8 +128,11 @@ def _write_replay(records: list[dict[str, Any]], path: str) -> None:
         raise RhtnError(f"cannot write the replay page {path}: {err.strerror}") from None
 
 
-def _table(result: dict[str, Any], episode: Any) -> str:
-    """The measures as a small aligned table, with each measure's bound where it has one."""
+def _table(result: dict[str, Any], episode: Any, options: str = "") -> str:
+    """The measures as a small aligned table, with each measure's bound where it has one.
+
+    ``options`` ends the summary line: the options beyond the paper that were given.
+    """
     from rhtn.worlds.registry import world_named
 
     world = episode.world
@@ -116,6 +140,7 @@ def _table(result: dict[str, Any], episode: Any) -> str:
     bounds = {m.key: m.bound_of(world.config) for m in measures if m.bound is not None}
     head = (
         f"{result['domain']}, {result['agent']} agent, p {result['p']:g}, seed {result['seed']}"
+        f"{options}"
     )
     keys = [k for k in result if k not in ("domain", "agent", "p", "seed")]
     width = max(len(k) for k in keys)

@@ -112,7 +112,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "comma-separated list (default 0:0.5:0.05)",
     )
     parser.add_argument(
-        "--episodes", type=int, default=100, metavar="N", help="episodes per agent and p"
+        "--episodes", type=int, default=100, metavar="N",
+        help="episodes per agent and p (default 100)",
     )
     parser.add_argument(
         "--out", default="results", metavar="DIR", help="results directory (default results)"

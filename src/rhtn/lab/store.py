@@ -428,8 +428,9 @@ class ResultsStore:
         detail = f"; differing settings: {', '.join(changed)}" if changed else ""
         raise ResultsFileError(
             f"{self.path} was made under another {world} configuration (hash {stored_hash}, "
-            f"this run has {config_hash}{detail}); it was left untouched (use another --out "
-            f"directory)"
+            f"this run has {config_hash}{detail}); it was left untouched. To add to it, sweep "
+            f"with the settings it was made with; to start over, use another --out directory "
+            f"or delete {self.path}"
         )
 
     def bind_world(self, world: str, config_hash: str, config: Mapping[str, Any]) -> None:

@@ -144,7 +144,9 @@ def _parse_line(path: Path, number: int, line: str) -> dict[str, Any]:
         record = json.loads(line)
     except json.JSONDecodeError as err:
         raise TraceError(
-            f"{path}, line {number}: not valid JSON ({err.msg} at column {err.colno})"
+            # Some of json's messages end in "at" ("Unterminated string starting at").
+            f"{path}, line {number}: not valid JSON ({err.msg.removesuffix(' at')} at column "
+            f"{err.colno})"
         ) from None
     except RecursionError:
         raise TraceError(f"{path}, line {number}: nested too deeply to read") from None
