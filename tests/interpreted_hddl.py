@@ -47,6 +47,9 @@ class Interpreted:
         assert problem.htn is not None
         self.tasks = [(s.name, *s.args) for s in problem.htn.subtasks]
 
+    def ground(self, task: tuple) -> tuple:
+        return task
+
     def facts(self, state: frozenset) -> FactSet:
         return FactSet(state)
 

@@ -24,6 +24,7 @@ SUBCOMMANDS: tuple[tuple[str, str], ...] = (
     ("render", "rhtn.cli.render"),
     ("replay", "rhtn.cli.replay"),
     ("plan", "rhtn.cli.plan"),
+    ("act", "rhtn.cli.act"),
     ("verify", "rhtn.cli.verify"),
 )
 
