@@ -4,7 +4,9 @@
 
 The page opens from disk with no network: the map on a canvas with play, pause, step
 and a tick slider, each agent's path, the measures so far, and every D-discrepancy,
-refusal and repair with its sentence; clicking one shows it on the map.
+refusal and repair with its sentence; clicking one shows it on the map. The trace of an
+online HDDL episode (``rhtn act --trace``) has no map: it gets a timeline page instead
+(:mod:`rhtn.viz.timeline`), each refusal with its why and the facts the events changed.
 """
 
 from __future__ import annotations
@@ -35,6 +37,14 @@ def main(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else Path(args.trace).with_suffix(".html")
     if out.resolve() == Path(args.trace).resolve():
         raise ConfigError(f"--out {out} would overwrite the trace itself")
+    from rhtn.viz.timeline import is_timeline_trace, read_timeline, write_timeline
+
+    if is_timeline_trace(args.trace):  # an online HDDL episode (rhtn act): no map
+        records = read_timeline(args.trace)
+        write_timeline(records, out)
+        refusals = sum(len(r["events"]) for r in records if r["type"] == "decision")
+        print(f"wrote {out} (a timeline: {refusals} D-discrepancy events)")
+        return 0
     trace = load_trace(args.trace)
     write_page(trace, out)
     events = sum(len(record["events"]) for _, record in trace.decisions)

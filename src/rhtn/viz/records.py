@@ -194,11 +194,14 @@ class TraceChecker:
             else:
                 _check_episode(check, record)
             self.episode = record
-        elif kind == "tick" and self.plain:
+        elif kind == "tick" and self.plain and not _is_timeline(self.episode):
             check.fail("tick", "comes in a world's trace only, not after a plain header")
         elif kind == "tick":
             assert self.episode is not None
-            _check_tick(check, record, self.episode)
+            if self.plain:
+                _check_timeline_tick(check, record)
+            else:
+                _check_tick(check, record, self.episode)
             if self.last_tick is None and record["tick"] != 0:
                 check.fail("tick", f"must be 0 in the first tick record, got {record['tick']!r}")
             if self.last_tick is not None and record["tick"] <= self.last_tick:
@@ -384,6 +387,19 @@ def _check_header(c: _Check, record: dict[str, Any]) -> None:
     for key in ("domain", "agent"):
         if key in record:
             c.text(record[key], key)
+
+
+def _is_timeline(episode: dict[str, Any] | None) -> bool:
+    """True for the header of an online HDDL episode (``rhtn act``): ticks, but no map."""
+    return episode is not None and episode.get("world") == "hddl"
+
+
+def _check_timeline_tick(c: _Check, record: dict[str, Any]) -> None:
+    """A tick of an online HDDL episode: the facts the events changed and the action."""
+    c.integer(c.get(record, "tick", "tick"), "tick", 0)
+    for k, fact in enumerate(c.items(c.get(record, "changed", "changed"), "changed")):
+        c.text(fact, f"changed[{k}]")
+    c.task(c.get(record, "action", "action"), "action", none=True)
 
 
 def _check_goal_index(c: _Check, value: Any, name: str, count: int) -> None:

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from rhtn.errors import ConfigError
-from rhtn.rebel.trace import TraceError
+from rhtn.rebel.trace import TraceError, iter_numbered
 
 _CSS = """
 body { font: 15px/1.45 system-ui, sans-serif; margin: 1.5rem auto; max-width: 62rem;
@@ -87,6 +87,38 @@ def timeline_html(records: Sequence[dict[str, Any]]) -> str:
         "</ol></body></html>",
     ]
     return "\n".join(parts)
+
+
+def is_timeline_trace(path: str | Path) -> bool:
+    """True when the trace at ``path`` starts with an online HDDL episode's header."""
+    for _, record in iter_numbered(path):
+        return record.get("type") == "episode" and record.get("world") == "hddl"
+    return False
+
+
+def read_timeline(path: str | Path) -> list[dict[str, Any]]:
+    """The records of an online HDDL trace, checked by the one trace validator.
+
+    Raises :class:`~rhtn.rebel.trace.TraceError` naming the file, line and field that
+    break the format, or the file's size when it is larger than a page may show.
+    """
+    from rhtn.limits import MAX_TRACE_BYTES
+    from rhtn.viz.records import TraceChecker
+
+    try:
+        size = Path(path).stat().st_size
+    except OSError as err:
+        raise TraceError(f"cannot read trace {path}: {err.strerror}") from None
+    if size > MAX_TRACE_BYTES:
+        raise TraceError(f"{path} is {size / 2**20:.1f} MiB, more than the "
+                         f"{MAX_TRACE_BYTES // 2**20} MiB a page may show")
+    checker = TraceChecker(str(path), drawable=False)
+    records = []
+    for number, record in iter_numbered(path):
+        checker.check(record, f"{path}, line {number}")
+        records.append(record)
+    checker.finish()
+    return records
 
 
 def write_timeline(records: Sequence[dict[str, Any]], path: str | Path) -> Path:
