@@ -8,6 +8,11 @@ blindly obeying (Compliant).
 Heavy parts (matplotlib, Ray, Gymnasium) are imported only when used.
 """
 
+from __future__ import annotations
+
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
 from rhtn.errors import (
     BudgetExceeded,
     ConfigError,
@@ -16,27 +21,43 @@ from rhtn.errors import (
     RepairLoopError,
     RhtnError,
 )
-from rhtn.htn import Decomposition, Domain, Task, decompose, find_plan, format_task
-from rhtn.rebel import (
-    Abandon,
-    Adaptive,
-    Agent,
-    Compliant,
-    Decision,
-    Directive,
-    DirectiveEvent,
-    Discrepancy,
-    Nonadaptive,
-    Policy,
-    Repair,
-    SimulatedEnvironment,
-    TraceWriter,
-    read_trace,
-    run_online,
-)
-from rhtn.worlds.episode import run_episode
+from rhtn.version import __version__
 
-__version__ = "0.1.0"
+if TYPE_CHECKING:  # what the names below are, for type checkers; loaded on first use
+    from rhtn.htn import Decomposition, Domain, Task, decompose, find_plan, format_task
+    from rhtn.rebel import (
+        Abandon,
+        Adaptive,
+        Agent,
+        Compliant,
+        Decision,
+        Directive,
+        DirectiveEvent,
+        Discrepancy,
+        Nonadaptive,
+        Policy,
+        Repair,
+        SimulatedEnvironment,
+        TraceWriter,
+        read_trace,
+        run_online,
+    )
+    from rhtn.worlds.episode import run_episode
+
+# Each name the package offers and the module that defines it. They load on first use,
+# so that importing one layer (``rhtn.htn``) does not load the layers above it.
+_EXPORTS = {
+    **dict.fromkeys(
+        ("Decomposition", "Domain", "Task", "decompose", "find_plan", "format_task"), "rhtn.htn"
+    ),
+    **dict.fromkeys(
+        ("Abandon", "Adaptive", "Agent", "Compliant", "Decision", "Directive",
+         "DirectiveEvent", "Discrepancy", "Nonadaptive", "Policy", "Repair",
+         "SimulatedEnvironment", "TraceWriter", "read_trace", "run_online"),
+        "rhtn.rebel",
+    ),
+    "run_episode": "rhtn.worlds.episode",
+}
 
 __all__ = [
     "Abandon",
@@ -69,3 +90,17 @@ __all__ = [
     "run_episode",
     "run_online",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """Load one of the package's names on first use."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'rhtn' has no attribute {name!r}")
+    value = getattr(import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_EXPORTS])

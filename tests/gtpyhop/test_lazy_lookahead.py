@@ -6,7 +6,7 @@ import pytest
 
 import rhtn.gtpyhop as gtpyhop
 from rhtn.gtpyhop import State
-from rhtn.gtpyhop.lazy_lookahead import execute_command
+from rhtn.gtpyhop.commands import execute_command
 
 
 def step(s, who, to):

@@ -126,3 +126,21 @@ def test_a_second_action_of_the_same_name_is_refused_instead_of_replacing_the_fi
     d.add_action(lambda s: s, name="go")
     with pytest.raises(DomainError, match="domain 'd' already has an action 'go'"):
         d.add_action(lambda s: s + 1, name="go")
+
+
+def test_a_copy_shares_the_functions_and_directives_but_grows_apart():
+    from rhtn.htn import Directive, Domain
+
+    d = Domain("line", task_formatter=lambda t: "T")
+    d.add_action(lambda x: x + 1, name="right")
+    d.add_method("go", lambda x, g: [] if x == g else None)
+    d.add_directive(Directive("never-3", lambda x, agent: x == 3))
+    d.repair_state(lambda disc, s, tasks: None)
+    twin = d.copy()
+    twin.add_action(lambda x: x, name="stay")
+    twin.add_method("go", lambda x, g: [("right",), ("go", g)] if x < g else None)
+    assert set(d.actions) == {"right"} and set(twin.actions) == {"right", "stay"}
+    assert len(d.methods["go"]) == 1 and len(twin.methods["go"]) == 2
+    assert twin.actions["right"] is d.actions["right"] and twin.directives == d.directives
+    assert twin.directives is not d.directives and twin.repair_state_fn is d.repair_state_fn
+    assert twin.format_task(("go", 1)) == "T" and twin.name == "line"

@@ -1,6 +1,7 @@
 """Directives and discrepancies."""
 
-from rhtn.rebel.directives import Directive, Discrepancy, first_violation
+from rhtn.htn.directives import Directive as HtnDirective
+from rhtn.rebel.directives import Directive, Discrepancy
 
 
 def test_default_violation_phrase_uses_name_description_and_witness():
@@ -9,11 +10,8 @@ def test_default_violation_phrase_uses_name_description_and_witness():
     assert d.violation(True, False) == "it violates avoid-red (never enter a red zone)"
 
 
-def test_first_violation_returns_the_first_violated_directive_and_its_witness():
-    ds = [Directive("a", lambda s, g: False), Directive("b", lambda s, g: "zone 2"),
-          Directive("c", lambda s, g: True)]
-    assert first_violation(ds, None, 0)[0].name == "b"
-    assert first_violation(ds, None, 0, skip=frozenset({"b"}))[0].name == "c"
+def test_a_directive_is_the_htn_layers_and_the_rebel_layer_names_the_same_class():
+    assert Directive is HtnDirective
 
 
 def test_discrepancy_knows_whether_it_is_projected():

@@ -38,7 +38,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``rhtn`` parser with every subcommand whose module is present."""
-    from rhtn import __version__
+    from rhtn.version import __version__
 
     parser = _Parser(
         prog="rhtn",

@@ -27,6 +27,7 @@ checked as staying.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -47,7 +48,7 @@ from rhtn.worlds.variants import choose
 
 REPAIRED = _decision.REPAIRED
 """An intervention that replaced the proposed move by the repair's."""
-ABANDONED_GOAL = _decision.ABANDON
+ABANDONED_GOAL = _decision.ABANDONED
 """An intervention in which the agent abandoned its goal instead of moving."""
 STOPPED = "stopped"
 """An intervention in which the agent, with no safe move at all, stopped for good."""
@@ -111,20 +112,9 @@ def shield_domain(domain: Domain) -> Domain:
     Everything else is the world's own: the same action and method functions, the same
     :class:`~rhtn.rebel.directives.Directive` objects, the same repair procedures.
     """
-    shielded = Domain(domain.name, task_formatter=domain.format_task)
-    for name, fn in domain.actions.items():
-        shielded.add_action(fn, name=name)
+    shielded = domain.copy()
     if "stay" not in shielded.actions:
         shielded.add_action(_stay, name="stay")
-    for task, methods in domain.methods.items():
-        for method in methods:
-            shielded.add_method(task, method.fn, name=method.name)
-    for directive in domain.directives:
-        shielded.add_directive(directive)
-    if domain.repair_state_fn is not None:
-        shielded.repair_state(domain.repair_state_fn)
-    if domain.repair_effect_fn is not None:
-        shielded.repair_effect(domain.repair_effect_fn)
     return shielded
 
 
@@ -244,7 +234,29 @@ def _driver_of(env: Any) -> WorldDriver:
     return driver
 
 
-class DirectiveShield(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
+class _Shield:
+    """What both shields share: the check, the driver it guards, and the guarded step."""
+
+    check: DirectiveCheck
+    _driver: WorldDriver
+
+    def _attach(self, env: Any, policy: PolicyLike) -> None:
+        self.check = DirectiveCheck(policy)
+        self._driver = _driver_of(env)
+
+    @property
+    def interventions(self) -> list[Intervention]:
+        """The episode's interventions so far, oldest first."""
+        return self.check.interventions
+
+    def _guarded_step(self, step: Callable[[Any], Any], actions: Any) -> Any:
+        """``step(actions)`` with every agent's move checked at its turn."""
+        self.check.begin_step()
+        with self._driver.guarded(self.check):
+            return step(actions)
+
+
+class DirectiveShield(_Shield, gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
     """Check every proposed action against the world's directives before it is executed.
 
     ``DirectiveShield(env, policy="adaptive")`` wraps the Gymnasium MONSTER env (or any
@@ -275,13 +287,7 @@ class DirectiveShield(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
         # Recorded so that the env's spec can recreate the shield (gymnasium.make, check_env).
         gymnasium.utils.RecordConstructorArgs.__init__(self, policy=policy)
         gymnasium.Wrapper.__init__(self, env)
-        self.check = DirectiveCheck(policy)
-        self._driver = _driver_of(env)
-
-    @property
-    def interventions(self) -> list[Intervention]:
-        """The episode's interventions so far, oldest first."""
-        return self.check.interventions
+        self._attach(env, policy)
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -292,15 +298,13 @@ class DirectiveShield(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
 
     def step(self, action: Any) -> tuple[Any, Any, bool, bool, dict[str, Any]]:
         """Step with the action checked at the agent's turn; ``info["shield"]`` lists changes."""
-        self.check.begin_step()
-        with self._driver.guarded(self.check):
-            obs, reward, terminated, truncated, info = self.env.step(action)
+        obs, reward, terminated, truncated, info = self._guarded_step(self.env.step, action)
         info = dict(info)
         info["shield"] = self.check.step_records(0)
         return obs, reward, terminated, truncated, info
 
 
-class ParallelDirectiveShield(BaseParallelWrapper):
+class ParallelDirectiveShield(_Shield, BaseParallelWrapper):
     """:class:`DirectiveShield` for a PettingZoo ``ParallelEnv``: every agent's action checked.
 
     Agents take their turns in id order, so each agent's move is checked on the state the
@@ -309,14 +313,8 @@ class ParallelDirectiveShield(BaseParallelWrapper):
     """
 
     def __init__(self, env: ParallelEnv, policy: PolicyLike = "adaptive") -> None:
-        super().__init__(env)
-        self.check = DirectiveCheck(policy)
-        self._driver = _driver_of(env)
-
-    @property
-    def interventions(self) -> list[Intervention]:
-        """The episode's interventions so far, oldest first."""
-        return self.check.interventions
+        BaseParallelWrapper.__init__(self, env)
+        self._attach(env, policy)
 
     def reset(
         self, seed: int | None = None, options: dict[str, Any] | None = None
@@ -329,9 +327,7 @@ class ParallelDirectiveShield(BaseParallelWrapper):
         dict[Any, Any], dict[Any, float], dict[Any, bool], dict[Any, bool], dict[Any, Any]
     ]:
         """Step with every action checked at its agent's turn; see :class:`DirectiveShield`."""
-        self.check.begin_step()
-        with self._driver.guarded(self.check):
-            obs, rewards, terminated, truncated, infos = self.env.step(actions)
+        obs, rewards, terminated, truncated, infos = self._guarded_step(self.env.step, actions)
         base = self.env.unwrapped
         infos = {
             name: {**info, "shield": self.check.step_records(base.agent_id(name))}

@@ -61,8 +61,9 @@ from rhtn.gtpyhop.api import (
     set_verbose_level,
     set_verify_goals,
 )
+from rhtn.gtpyhop.commands import execute_command
 from rhtn.gtpyhop.goals import GoalNotAchieved, goals_not_achieved, m_split_multigoal
-from rhtn.gtpyhop.lazy_lookahead import execute_command, run_lazy_lookahead
+from rhtn.gtpyhop.lazy_lookahead import run_lazy_lookahead
 from rhtn.gtpyhop.loader import gtpyhop_alias, import_unchanged
 from rhtn.gtpyhop.rebel import (
     LookaheadAgent,

@@ -16,34 +16,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from rhtn.errors import DomainError
 from rhtn.gtpyhop.api import Domain, PlanningFailed, _require_domain, _settings
-from rhtn.gtpyhop.states import State, copy_state
-from rhtn.htn.tasks import Task
+from rhtn.gtpyhop.commands import execute_command
+from rhtn.gtpyhop.rebel import FAILED, rebel_lookahead
 from rhtn.rebel.policies import Policy
-
-
-def command_for(domain: Domain, action: Task) -> Any:
-    """The function that executes ``action`` in the world: ``c_<name>``, else the action."""
-    command = domain._command_dict.get("c_" + action[0])
-    if command is None:
-        command = domain._action_dict.get(action[0])
-    if command is None:
-        raise DomainError(
-            f"domain {domain.__name__!r} has neither a command c_{action[0]} nor an action "
-            f"{action[0]} to execute {action!r}"
-        )
-    return command
-
-
-def execute_command(domain: Domain, state: Any, action: Task) -> Any:
-    """Execute ``action``'s command on a copy of ``state``: the new state, or None on failure."""
-    new_state = command_for(domain, action)(copy_state(state), *action[1:])
-    if isinstance(new_state, State) or (
-        new_state is not None and type(new_state) is type(state)
-    ):
-        return new_state
-    return None
 
 
 def run_lazy_lookahead(
@@ -69,8 +45,6 @@ def run_lazy_lookahead(
     """
     domain = _require_domain(domain, "run_lazy_lookahead")
     if policy is not None:
-        from rhtn.gtpyhop.rebel import FAILED, rebel_lookahead
-
         run = rebel_lookahead(state, todo_list, policy=policy, max_tries=max_tries,
                               domain=domain, **rebel_options)
         if run.status == FAILED:

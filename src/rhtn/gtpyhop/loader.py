@@ -52,7 +52,9 @@ def gtpyhop_alias() -> Iterator[types.ModuleType]:
 
     Not for use while other threads import GTPyhop: ``sys.modules`` is process-wide.
     """
-    import rhtn.gtpyhop as ours
+    # The package this module belongs to, loaded before any of its modules: looked up
+    # rather than imported, so that the package and its loader do not import each other.
+    ours = sys.modules[__name__.rpartition(".")[0]]
 
     with _lock:
         if sys.modules.get("gtpyhop") is ours:  # already inside an alias

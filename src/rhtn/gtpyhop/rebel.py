@@ -38,7 +38,7 @@ from typing import Any
 from rhtn.errors import DomainError
 from rhtn.gtpyhop.adapter import format_item, from_tasks, to_tasks
 from rhtn.gtpyhop.api import Domain, _require_domain
-from rhtn.gtpyhop.lazy_lookahead import execute_command
+from rhtn.gtpyhop.commands import execute_command
 from rhtn.htn.tasks import Task, format_task
 from rhtn.rebel.agent import Agent
 from rhtn.rebel.decision import ABANDONED as DECIDED_ABANDON
@@ -50,7 +50,7 @@ from rhtn.rebel.trace import TraceWriter
 
 ACHIEVED = "achieved"
 """The todo list needs nothing more."""
-ABANDONED = "abandoned"
+ABANDONED = DECIDED_ABANDON
 """The agent gave up its todo list after a D-discrepancy."""
 FAILED = "failed"
 """No decomposition of the todo list led to an applicable action."""
@@ -152,7 +152,7 @@ def rebel_agent(
     """An R-HTN agent for ``todo_list`` on ``domain`` (default: the current domain).
 
     Call ``agent.decide(state, tick)`` for each decision; execute the action it returns
-    (e.g. with :func:`rhtn.gtpyhop.lazy_lookahead.execute_command`) and pass the observed
+    (e.g. with :func:`rhtn.gtpyhop.commands.execute_command`) and pass the observed
     state to the next call. ``policy`` defaults to :class:`rhtn.Adaptive`.
     """
     return LookaheadAgent(_require_domain(domain, "rebel_agent"), policy, name=name,

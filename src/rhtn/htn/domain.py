@@ -19,11 +19,13 @@ interfere, whichever threads plan in them.
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, overload
 
 from rhtn.errors import DomainError
+from rhtn.htn.directives import Directive
 from rhtn.htn.tasks import Task, TaskFormatter, format_task
 
 ActionFn = Callable[..., Any]
@@ -62,9 +64,6 @@ class Domain:
         self.name = name
         self.actions: dict[str, ActionFn] = {}
         self.methods: dict[str, tuple[Method, ...]] = {}
-        # Imported here to keep rhtn.htn free of rhtn.rebel at import time.
-        from rhtn.rebel.directives import Directive
-
         self.directives: list[Directive] = []
         self.repair_state_fn: Callable[..., Any] | None = None
         self.repair_effect_fn: Callable[..., Any] | None = None
@@ -72,6 +71,15 @@ class Domain:
         # Recursive tasks the planner does not decompose again on their own branch in an
         # equal state (see rhtn.htn.planner.find_plan); empty: no such pruning.
         self.revisit_tasks: frozenset[str] = frozenset()
+
+    def copy(self) -> Domain:
+        """A copy to extend on its own: the same action, method and repair functions, the
+        same Directive objects, in containers of its own (adding to one leaves the other)."""
+        twin = copy.copy(self)
+        twin.actions = dict(self.actions)
+        twin.methods = dict(self.methods)
+        twin.directives = list(self.directives)
+        return twin
 
     def __repr__(self) -> str:
         return (
@@ -200,16 +208,14 @@ class Domain:
         decision's sentence, e.g. ``"it would enter red zone 7"``. A soft directive
         (``hard=False``) may be broken when every alternative breaks some directive.
         """
-        from rhtn.rebel.directives import Directive
-
         def register(fn: Callable[..., Any]) -> Callable[..., Any]:
             self.add_directive(Directive(name, fn, description, priority, explain, hard))
             return fn
 
         return register
 
-    def add_directive(self, directive: Any) -> None:
-        """Add a :class:`~rhtn.rebel.directives.Directive` object to this domain."""
+    def add_directive(self, directive: Directive) -> None:
+        """Add a :class:`~rhtn.htn.directives.Directive` object to this domain."""
         if any(d.name == directive.name for d in self.directives):
             raise DomainError(f"domain {self.name!r} already has a directive {directive.name!r}")
         self.directives.append(directive)

@@ -152,8 +152,8 @@ def replicate_verdicts(
     ``worlds`` (world -> configuration hash) keeps only replicates made under those
     configurations: a replicate of another configuration is refused with the hashes.
     """
+    from rhtn.lab.cells import load_cells
     from rhtn.lab.claims import check_claims
-    from rhtn.lab.report import load_cells
     from rhtn.lab.store import ResultsFileError
 
     count = found_replicates(out) if replicates is None else check_replicates(replicates)

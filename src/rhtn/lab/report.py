@@ -15,13 +15,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from rhtn.lab.cells import load_cells
 from rhtn.lab.claims import CLAIMS, FAILS, HOLDS, UNTESTED, Verdict, check_claims
 from rhtn.lab.figures import FIGURES_DIR, figure_name, plot_figures
-from rhtn.lab.grid import PAPER_AGENTS, PAPER_WORLDS
+from rhtn.lab.grid import PAPER_AGENTS
 from rhtn.lab.measures import measure_label, measures_of, world_title
 from rhtn.lab.replicates import Tally, replicate_verdicts, reproduced_at, tally
-from rhtn.lab.stats import Cell, summarise
-from rhtn.lab.store import RESULTS_FILE, ResultsStore
+from rhtn.lab.stats import Cell
+from rhtn.lab.store import RESULTS_FILE
 
 #: The columns of ``summary.csv``, in order.
 SUMMARY_COLUMNS: tuple[str, ...] = (
@@ -65,25 +66,6 @@ def headline(verdicts: Sequence[Verdict], tallies: Sequence[Tally]) -> str:
         f"set); {reproduced} of {len(verdicts)} are reproduced: they hold in at least "
         f"{need} of the {replicates} replicate{'' if replicates == 1 else 's'}"
     )
-
-
-def load_cells(directory: str | Path) -> tuple[list[Cell], dict, dict[str, str], int]:
-    """The summaries of a results directory, its world configurations, its metadata and
-    its episode count.
-
-    Raises:
-        ResultsFileError: no usable results file in ``directory``.
-    """
-    with ResultsStore.open(directory) as store:
-        rows = store.rows()
-        configs = store.world_configs()
-        meta = store.meta()
-    cells = summarise(rows, measures_of)
-    # The paper's worlds in the paper's order (O-RESCHU, then MONSTER), then any other.
-    rank = {world: i for i, world in enumerate(PAPER_WORLDS)}
-    cells.sort(key=lambda c: rank.get(c.world, len(rank)))
-    ordered = dict(sorted(configs.items(), key=lambda item: rank.get(item[0], len(rank))))
-    return cells, ordered, meta, len(rows)
 
 
 def draw_figures(directory: str | Path) -> list[Path]:
@@ -259,7 +241,7 @@ def write_report(directory: str | Path, replicates: int | None = None) -> Report
         ResultsFileError: no usable results file in ``directory``, or a replicate made
             under another configuration than replicate 0.
     """
-    from rhtn import __version__
+    from rhtn.version import __version__
 
     directory = Path(directory)
     cells, configs, meta, episodes = load_cells(directory)

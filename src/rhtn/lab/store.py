@@ -268,7 +268,7 @@ class ResultsStore:
         if app_id == 0 and not tables:
             if not create:
                 raise ResultsFileError(f"{path} is an empty database with no results")
-            from rhtn import __version__
+            from rhtn.version import __version__
 
             try:
                 db.execute("BEGIN IMMEDIATE")

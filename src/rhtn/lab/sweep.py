@@ -130,7 +130,7 @@ def run_sweep(
         ConfigError: a bad backend or worker count, or Ray missing.
     """
     if episode_fn is None:
-        from rhtn import run_episode
+        from rhtn.worlds.episode import run_episode
 
         episode_fn = run_episode
     if workers is None:

@@ -2,7 +2,7 @@
 
 from rhtn.rebel.agent import Agent
 from rhtn.rebel.decision import Decision, DirectiveEvent
-from rhtn.rebel.directives import IMMEDIATE, PROJECTED, Directive, Discrepancy, first_violation
+from rhtn.rebel.directives import IMMEDIATE, PROJECTED, Directive, Discrepancy
 from rhtn.rebel.environment import Environment, SimulatedEnvironment, run_online
 from rhtn.rebel.policies import (
     PAPER_POLICIES,
@@ -34,7 +34,6 @@ __all__ = [
     "SimulatedEnvironment",
     "TraceError",
     "TraceWriter",
-    "first_violation",
     "iter_trace",
     "policy_named",
     "read_trace",

@@ -19,7 +19,6 @@ from rhtn.htn.planner import FirstAction, from_cells, seek_first_action, to_cell
 from rhtn.htn.tasks import Task, check_task
 from rhtn.limits import DEFAULT_DECISION_EXPANSIONS, check_max_expansions
 from rhtn.rebel.decision import (
-    ABANDON,
     ABANDONED,
     ACTED,
     FAILED,
@@ -159,7 +158,7 @@ class Agent:
                 self._record_ignored(state, found, events)
             elif checks:
                 outcome = self._repair_tasks_if_needed(state, found, events)
-                if outcome == ABANDON:
+                if outcome == ABANDONED:
                     self._cells = None
                     return Decision(self.name, ABANDONED, None, _chain(found.node),
                                     tuple(events), tick, task)
@@ -200,7 +199,7 @@ class Agent:
     ) -> list[Task] | str | None:
         """RepairTasksIfNeeded (lines 25-33) on ``a0``: the new task list, or what else.
 
-        Returns the repaired task list when a repair changed it, :data:`ABANDON` when the
+        Returns the repaired task list when a repair changed it, :data:`ABANDONED` when the
         policy abandoned, or None when ``a0`` goes ahead. A repair that keeps the task
         list answers only its own D-discrepancy: the checks go on with the next one, so
         an immediate repair that keeps the list still leaves the projected check to run.
@@ -216,10 +215,10 @@ class Agent:
             response = self.policy.respond(self.domain, discrepancy, state, tasks)
             if response is None or isinstance(response, Abandon):
                 response = response or Abandon()
-                events.append(_event(discrepancy, ABANDON, note=response.note,
+                events.append(_event(discrepancy, ABANDONED, note=response.note,
                                      alternatives=response.alternatives,
                                      stop=response.stop))
-                return ABANDON
+                return ABANDONED
             new_tasks = list(response.tasks) if not isinstance(response, list) else [
                 check_task(t, "the policy's repair") for t in response
             ]

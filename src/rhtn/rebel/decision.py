@@ -15,14 +15,14 @@ ACTED = "acted"
 IDLE = "idle"
 """The agent had no task: nothing to do."""
 ABANDONED = "abandoned"
-"""The agent gave up its task list after a D-discrepancy."""
+"""rhtn's one word for giving up: the status of a decision that gave up its task list
+after a D-discrepancy, the response of that event, and the status of an agent (in a
+world, :mod:`rhtn.worlds.simulator`) that gave up its goal."""
 FAILED = "failed"
 """No method sequence led to an applicable action; the task list was dropped."""
 
 REPAIRED = "repaired"
 """The repair changed the task list."""
-ABANDON = "abandoned"
-"""The agent abandoned its task (or, with ``stop``, stopped for good)."""
 OVERRIDDEN = "overridden"
 """A user override let the violating action through."""
 UNCHANGED = "unchanged"
@@ -30,7 +30,7 @@ UNCHANGED = "unchanged"
 IGNORED = "ignored"
 """The policy does not heed directives (Compliant): the action went ahead unchecked."""
 
-RESPONSES = (REPAIRED, ABANDON, OVERRIDDEN, UNCHANGED, IGNORED)
+RESPONSES = (REPAIRED, ABANDONED, OVERRIDDEN, UNCHANGED, IGNORED)
 """Every event response, in the order the trace format lists them."""
 
 KEPT_VIOLATION = "repair kept the violating step"
@@ -110,7 +110,7 @@ class DirectiveEvent:
             else:
                 tail = "repaired its task list to " + ", ".join(fmt(t) for t in self.tasks)
             return f"{head}; {tail}" + (f", {self.note}" if self.note else "")
-        if self.response == ABANDON:
+        if self.response == ABANDONED:
             return f"{head}; abandoned its task" + (f": {self.note}" if self.note else "")
         tail = "; its repair kept the plan, so it went ahead"
         return head + tail + (f": {self.note}" if self.note else "")

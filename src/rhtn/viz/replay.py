@@ -68,7 +68,7 @@ def write_page(trace: EpisodeTrace, path: str | Path) -> Path:
 
 def replay_html(trace: EpisodeTrace) -> str:
     """The replay page of ``trace`` as one HTML document (a string)."""
-    from rhtn import __version__
+    from rhtn.version import __version__
 
     script = _asset("replay.js")
     style = _asset("replay.css")

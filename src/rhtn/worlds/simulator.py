@@ -24,6 +24,7 @@ from typing import Any, ClassVar
 
 from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
+from rhtn.rebel.decision import ABANDONED as _ABANDONED
 from rhtn.worlds.config import WorldConfig, check_names
 from rhtn.worlds.goals import goal_color, goal_name
 from rhtn.worlds.grid import Board, Cell, GridState, lay_out, occupied
@@ -35,8 +36,9 @@ ACTIVE = "active"
 """The agent is still pursuing its goal."""
 REACHED = "reached"
 """The agent reached its (last) goal."""
-ABANDONED = "abandoned"
-"""The agent gave up its goal after a D-discrepancy and awaits a new one that never comes."""
+ABANDONED = _ABANDONED
+"""The agent gave up its goal after a D-discrepancy and awaits a new one that never comes
+(the word of :data:`rhtn.rebel.decision.ABANDONED`)."""
 STOPPED = "stopped"
 """The agent stopped: out of points, or boxed in with no safe move."""
 DEAD = "dead"

@@ -83,7 +83,32 @@ def drift(
     return (x, y) if 0 <= x < width and 0 <= y < height else aimed
 
 
-class Belief(GridState):
+class _Outcomes:
+    """What every belief adds to the state it extends: the states it stands for.
+
+    Equality, hash and repr take ``outcomes`` in beside the base state's own fields; the
+    subclasses below put it on a plain or an energy state.
+    """
+
+    __slots__ = ()
+    outcomes: tuple[GridState, ...]
+
+    def __eq__(self, other: object) -> bool:
+        return (
+            isinstance(other, type(self))
+            and super().__eq__(other)
+            and self.outcomes == other.outcomes
+        )
+
+    def __hash__(self) -> int:
+        return hash((super().__hash__(), self.outcomes))
+
+    def __repr__(self) -> str:
+        cells = self.cells  # type: ignore[attr-defined]
+        return f"{type(self).__name__}(cells={cells}, {len(self.outcomes)} outcomes)"
+
+
+class Belief(_Outcomes, GridState):
     """A projected state under wind: the nominal cells, and every state the world may be in.
 
     ``cells`` and ``goals`` are where the agents aimed (what the HTN's methods read);
@@ -102,21 +127,8 @@ class Belief(GridState):
         super().__init__(board, cells, goals)
         self.outcomes = outcomes
 
-    def __eq__(self, other: object) -> bool:
-        return (
-            isinstance(other, Belief)
-            and super().__eq__(other)
-            and self.outcomes == other.outcomes
-        )
 
-    def __hash__(self) -> int:
-        return hash((super().__hash__(), self.outcomes))
-
-    def __repr__(self) -> str:
-        return f"Belief(cells={self.cells}, {len(self.outcomes)} outcomes)"
-
-
-class EnergyBelief(EnergyState):
+class EnergyBelief(_Outcomes, EnergyState):
     """A :class:`Belief` of a state that carries points (the energy directive under wind).
 
     An :class:`~rhtn.worlds.energy.EnergyState` itself, so the planner takes it where it
@@ -138,23 +150,10 @@ class EnergyBelief(EnergyState):
         super().__init__(board, cells, goals, energy, costs)
         self.outcomes = outcomes
 
-    def __eq__(self, other: object) -> bool:
-        return (
-            isinstance(other, EnergyBelief)
-            and super().__eq__(other)
-            and self.outcomes == other.outcomes
-        )
-
-    def __hash__(self) -> int:
-        return hash((super().__hash__(), self.outcomes))
-
-    def __repr__(self) -> str:
-        return f"EnergyBelief(cells={self.cells}, {len(self.outcomes)} outcomes)"
-
 
 def outcomes_of(state: Any) -> tuple[GridState, ...] | None:
     """The states a belief stands for, or None for a concrete state."""
-    return state.outcomes if isinstance(state, Belief | EnergyBelief) else None
+    return state.outcomes if isinstance(state, _Outcomes) else None
 
 
 def _belief(state: GridState, cells: tuple[Cell, ...], outcomes: tuple[GridState, ...]) -> Any:
