@@ -57,20 +57,8 @@ class RepairStrategy(Protocol):
         """True when the agent may ``stay``."""
         ...
 
-    def procedure(
-        self,
-        domain: Domain,
-        lookahead: int,
-        *,
-        p: float,
-        hazard: str,
-        before: Before | None,
-        readings: NavigationReadings,
-        memory: ReadingMemory | None,
-    ) -> RepairProcedure:
-        """The repair procedure for ``domain``: the agent looks ``lookahead`` actions ahead,
-        ``p`` is the world's respawn probability, ``hazard`` the name of its hazards,
-        ``readings`` and ``memory`` SPEC 5's readings of the repair and the world's memory."""
+    def procedure(self, context: RepairContext) -> RepairProcedure:
+        """The repair procedure for ``context.domain`` (see :class:`RepairContext`)."""
         ...
 
     def options(self) -> dict[str, Any]:
@@ -78,16 +66,39 @@ class RepairStrategy(Protocol):
         ...
 
 
-def _checked(before: Before | None, repair: RepairProcedure) -> RepairProcedure:
-    """``repair``, after the world's own check ``before`` (when there is one) had its say."""
-    if before is None:
-        return repair
+@dataclass(frozen=True, slots=True)
+class RepairContext:
+    """What a repair strategy builds its procedure for.
 
-    def checked(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
-        verdict = before(discrepancy, state)
-        return verdict if verdict is not None else repair(discrepancy, state, tasks)
+    Attributes:
+        domain: the world's domain the procedure is registered with.
+        lookahead: how many actions ahead the agent looks.
+        p: the world's respawn probability (a patient agent waits only when hazards move).
+        hazard: the name of the world's hazards, for notes (``"red zone"``).
+        before: the world's own check that may abandon first (MONSTER's Coward), or None.
+        readings: SPEC 5's readings of the repair.
+        memory: what the readings remember per agent (the world's), or None.
+    """
 
-    return checked
+    domain: Domain
+    lookahead: int = 1
+    p: float = 0.0
+    hazard: str = "hazard"
+    before: Before | None = None
+    readings: NavigationReadings = field(default_factory=NavigationReadings)
+    memory: ReadingMemory | None = None
+
+    def checked(self, repair: RepairProcedure) -> RepairProcedure:
+        """``repair``, after the world's own check :attr:`before` (if any) had its say."""
+        before = self.before
+        if before is None:
+            return repair
+
+        def checked(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
+            verdict = before(discrepancy, state)
+            return verdict if verdict is not None else repair(discrepancy, state, tasks)
+
+        return checked
 
 
 @dataclass(frozen=True, slots=True)
@@ -97,24 +108,16 @@ class GreedyRepair:
     name: str = field(default="greedy", init=False)
     waits: bool = field(default=False, init=False)
 
-    def procedure(
-        self,
-        domain: Domain,
-        lookahead: int,
-        *,
-        p: float,
-        hazard: str,
-        before: Before | None,
-        readings: NavigationReadings,
-        memory: ReadingMemory | None,
-    ) -> RepairProcedure:
+    def procedure(self, context: RepairContext) -> RepairProcedure:
         """:func:`~rhtn.worlds.navigation.steer_around`, projecting ``lookahead`` ahead."""
+        domain, lookahead = context.domain, context.lookahead
+        readings, memory = context.readings, context.memory
 
         def greedy(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
             return steer_around(domain, discrepancy, state, tasks, lookahead=lookahead,
                                 readings=readings, memory=memory)
 
-        return _checked(before, greedy)
+        return context.checked(greedy)
 
     def options(self) -> dict[str, Any]:
         """None: the greedy repair has no settings of its own."""
@@ -128,24 +131,14 @@ class PlanRepair:
     name: str = field(default="plan", init=False)
     waits: bool = field(default=False, init=False)
 
-    def procedure(
-        self,
-        domain: Domain,
-        lookahead: int,
-        *,
-        p: float,
-        hazard: str,
-        before: Before | None,
-        readings: NavigationReadings,
-        memory: ReadingMemory | None,
-    ) -> RepairProcedure:
+    def procedure(self, context: RepairContext) -> RepairProcedure:
         """:func:`~rhtn.worlds.planning.plan_around` (it looks along the whole path)."""
-        order = readings.step_order
+        domain, hazard, order = context.domain, context.hazard, context.readings.step_order
 
         def plan(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
             return plan_around(domain, discrepancy, state, tasks, hazard=hazard, order=order)
 
-        return _checked(before, plan)
+        return context.checked(plan)
 
     def options(self) -> dict[str, Any]:
         """None: the plan-based repair has no settings of its own."""
@@ -164,25 +157,15 @@ class WaitRepair:
         if type(self.patience) is not int or self.patience < 0:
             raise ConfigError(f"patience must be a whole number >= 0, not {self.patience!r}")
 
-    def procedure(
-        self,
-        domain: Domain,
-        lookahead: int,
-        *,
-        p: float,
-        hazard: str,
-        before: Before | None,
-        readings: NavigationReadings,
-        memory: ReadingMemory | None,
-    ) -> RepairProcedure:
+    def procedure(self, context: RepairContext) -> RepairProcedure:
         """:func:`~rhtn.worlds.patience.wait_beside`, which runs ``before`` itself when it
         does not wait."""
-        patience = self.patience
-        order = readings.step_order
+        patience, c = self.patience, context
+        order = c.readings.step_order
 
         def patient(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
-            return wait_beside(domain, discrepancy, state, tasks, patience=patience, p=p,
-                               hazard=hazard, before=before, order=order)
+            return wait_beside(c.domain, discrepancy, state, tasks, patience=patience, p=c.p,
+                               hazard=c.hazard, before=c.before, order=order)
 
         return patient
 
@@ -231,7 +214,6 @@ def repair_procedure(
     abandon first (the reading ``abandon_covered_goal``: MONSTER's Coward). ``readings``
     and ``memory`` are SPEC 5's readings of the greedy repair and the world's memory.
     """
-    return strategy.repair.procedure(
-        domain, strategy.lookahead, p=p, hazard=hazard, before=before,
-        readings=readings or NavigationReadings(), memory=memory,
-    )
+    return strategy.repair.procedure(RepairContext(
+        domain, strategy.lookahead, p, hazard, before, readings or NavigationReadings(), memory,
+    ))

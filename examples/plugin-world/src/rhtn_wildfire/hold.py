@@ -12,13 +12,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from rhtn.htn.domain import Domain
 from rhtn.htn.tasks import Task
 from rhtn.rebel.directives import IMMEDIATE, Discrepancy
 from rhtn.rebel.repairs import Abandon, Repair, replace_first
 from rhtn.worlds.grid import GridState
-from rhtn.worlds.readings import NavigationReadings, ReadingMemory
-from rhtn.worlds.strategies import Before, RepairProcedure
+from rhtn.worlds.strategies import RepairContext, RepairProcedure
 
 
 @dataclass(frozen=True, slots=True)
@@ -28,18 +26,9 @@ class HoldRepair:
     name: str = field(default="hold", init=False)
     waits: bool = field(default=True, init=False)  # the domain gets the ``stay`` action
 
-    def procedure(
-        self,
-        domain: Domain,
-        lookahead: int,
-        *,
-        p: float,
-        hazard: str,
-        before: Before | None,
-        readings: NavigationReadings,
-        memory: ReadingMemory | None,
-    ) -> RepairProcedure:
+    def procedure(self, context: RepairContext) -> RepairProcedure:
         """The repair procedure: ``stay`` in place of the blocked step."""
+        hazard = context.hazard
 
         def hold(discrepancy: Discrepancy, state: GridState, tasks: Sequence[Task]) -> Any:
             if discrepancy.kind == IMMEDIATE:
