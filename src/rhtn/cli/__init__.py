@@ -66,6 +66,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except RhtnError as err:
         print(f"rhtn: error: {err}", file=sys.stderr)
         return 2
+    for arg in sys.argv[1:] if argv is None else argv:
+        if "\x00" in arg:  # no file name or value can hold one; open() would raise
+            print(f"rhtn: error: argument {arg!r} holds a NUL character", file=sys.stderr)
+            return 2
     args = parser.parse_args(argv)
     if not getattr(args, "run", None):
         parser.print_help()
@@ -77,6 +81,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     except BrokenPipeError:
         return 0
+    except OSError as err:  # the file system refused: one line, as for any bad input
+        print(f"rhtn {args.command}: error: {err}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"rhtn {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -209,6 +209,9 @@ class ResultsStore:
     def __init__(self, path: Path, connection: sqlite3.Connection) -> None:
         self.path = path
         self._db = connection
+        # The claims table is made by the first claim, so opening a file (and a sweep
+        # that is then refused) changes nothing in it.
+        self._claims_ready = False
 
     # -- opening -------------------------------------------------------------------
 
@@ -323,8 +326,6 @@ class ResultsStore:
             db.execute("PRAGMA journal_mode=WAL")
             # FULL: a committed batch survives even a power cut, not only a SIGKILL.
             db.execute("PRAGMA synchronous=FULL")
-            if create:
-                db.execute(_CLAIMS_TABLE)
         except sqlite3.DatabaseError as err:
             raise ResultsFileError(f"{path} is damaged ({err}); it was left untouched") from None
 
@@ -509,6 +510,10 @@ class ResultsStore:
         """
         key = (world, config_hash, agent, p, stop, first)
         now = time.time()
+        if not self._claims_ready:
+            with self._transaction() as db:
+                db.execute(_CLAIMS_TABLE)
+            self._claims_ready = True
         with self._transaction() as db:
             for token, host, pid, started, claimed_at in db.execute(
                 f"SELECT token, host, pid, started, claimed_at FROM claims WHERE {_OVERLAPPING}",
@@ -536,6 +541,8 @@ class ResultsStore:
 
     def release_claims(self, owner: ClaimOwner) -> None:
         """Drop every claim of ``owner`` (a sweep that ends, finished or not)."""
+        if not self._claims_ready:
+            return  # this connection never claimed anything
         with self._transaction() as db:
             db.execute("DELETE FROM claims WHERE token = ?", (owner.token,))
 
