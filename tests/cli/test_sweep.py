@@ -194,3 +194,4 @@ def test_a_zero_byte_results_file_is_refused_by_report_and_becomes_a_store_for_s
              "1", "--backend", "serial", "--out", str(tmp_path)]
     assert main(sweep) == 0
     assert "1 run now" in capsys.readouterr().out
+

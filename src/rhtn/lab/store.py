@@ -381,9 +381,12 @@ class ResultsStore:
         self.check_base_seed(base_seed)
         if "base_seed" not in self.meta():
             with self._transaction() as db:
+                # Another sweep may record its seed between the check and this insert.
                 db.execute(
-                    "INSERT INTO meta (key, value) VALUES ('base_seed', ?)", (str(base_seed),)
+                    "INSERT INTO meta (key, value) VALUES ('base_seed', ?) ON CONFLICT DO NOTHING",
+                    (str(base_seed),),
                 )
+            self.check_base_seed(base_seed)
 
     def world_configs(self) -> dict[str, tuple[str, dict[str, Any]]]:
         """world -> (config hash, config) of every world swept into this file."""
@@ -439,10 +442,13 @@ class ResultsStore:
         self.check_world(world, config_hash, config)
         if world not in self.world_configs():
             with self._transaction() as db:
+                # Another sweep may record the world between the check and this insert.
                 db.execute(
-                    "INSERT INTO worlds (world, config_hash, config_json) VALUES (?, ?, ?)",
+                    "INSERT INTO worlds (world, config_hash, config_json) VALUES (?, ?, ?) "
+                    "ON CONFLICT DO NOTHING",
                     (world, config_hash, json.dumps(_jsonable(config), sort_keys=True)),
                 )
+            self.check_world(world, config_hash, config)
 
     # -- episodes ------------------------------------------------------------------
 
