@@ -36,7 +36,7 @@ EXAMPLES = {"reproduce": 2, "report": 4, "plot": 4, "render": 12, "sweep": 10}
 DEFAULT_EXAMPLES = 25
 # Options given first (the drawn ones may repeat and override them): without one,
 # the command would refuse nearly every example for the same reason.
-GIVEN = {"render": ("--out", "map.png")}
+GIVEN = {"render": ("--out", "map.png"), "reproduce": ("--replicates", "1", "--backend", "serial")}
 # Options left out, with why: each would run real episodes for minutes.
 LEFT_OUT = {("reproduce", "--extended"): "times real decisions of every variant"}
 
