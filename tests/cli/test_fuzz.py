@@ -34,6 +34,10 @@ from rhtn.cli import build_parser, main
 # figures or sweeps the paper's grid.
 EXAMPLES = {"reproduce": 2, "report": 4, "plot": 4, "render": 12, "sweep": 10}
 DEFAULT_EXAMPLES = 25
+# Exit statuses beyond 0 and 2 that a subcommand documents: rhtn plan exits 1 when the
+# problem has no plan and 3 when its time runs out, rhtn verify 1 for a plan that does
+# not solve its problem: answers, not failures.
+EXIT_STATUSES = {"plan": (0, 1, 2, 3), "verify": (0, 1, 2)}
 # Options given first (the drawn ones may repeat and override them): without one,
 # the command would refuse nearly every example for the same reason.
 GIVEN = {"render": ("--out", "map.png"), "reproduce": ("--replicates", "1", "--backend", "serial")}
@@ -193,6 +197,7 @@ def _snapshot(root: Path) -> dict[str, tuple[int, int] | None]:
 
 
 def _run(argv: list[str], trace: str) -> None:
+    allowed = EXIT_STATUSES.get(argv[0], (0, 2))
     with tempfile.TemporaryDirectory() as folder:
         root = Path(folder)
         (root / "trace.jsonl").write_text(trace, encoding="utf-8")
@@ -212,7 +217,7 @@ def _run(argv: list[str], trace: str) -> None:
         finally:
             os.chdir(cwd)
         message = err.getvalue()
-        assert status in (0, 2), (argv, status, message)
+        assert status in allowed, (argv, status, message)
         assert "Traceback" not in message, (argv, message)
         if status == 2:
             assert message.strip(), (argv, "exit 2 without a message")
