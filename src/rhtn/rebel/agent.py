@@ -132,8 +132,14 @@ class Agent:
         """Withdraw every override given to this agent."""
         self._overrides.clear()
 
-    def decide(self, state: Any, tick: int | None = None) -> Decision:
-        """Take one online decision in ``state``: the next action to execute, and why."""
+    def decide(self, state: Any, tick: int | None = None, *, record: bool = True) -> Decision:
+        """Take one online decision in ``state``: the next action to execute, and why.
+
+        ``record=False`` is for a caller that keeps no record of the decision (no trace,
+        no replay, no list of decisions): the decision is the same, but its ``chain``
+        (the tasks and methods down to the action, for explanations) is left empty
+        instead of being collected.
+        """
         self._serial += 1
         events: list[DirectiveEvent] = []
         checks = bool(self.domain.directives)
@@ -160,14 +166,15 @@ class Agent:
                 outcome = self._repair_tasks_if_needed(state, found, events)
                 if outcome == ABANDONED:
                     self._cells = None
-                    return Decision(self.name, ABANDONED, None, _chain(found.node),
+                    return Decision(self.name, ABANDONED, None,
+                                    _chain(found.node) if record else (),
                                     tuple(events), tick, task)
                 if isinstance(outcome, list):
                     self._cells = to_cells(outcome)
                     continue
             self._cells = found.rest
-            return Decision(self.name, ACTED, action, _chain(found.node), tuple(events), tick,
-                            task)
+            return Decision(self.name, ACTED, action, _chain(found.node) if record else (),
+                            tuple(events), tick, task)
         raise RepairLoopError(
             f"agent {self.name}: the repairs changed the task list {self.max_repairs} times in "
             f"one decision without settling; last events: "
@@ -206,12 +213,14 @@ class Agent:
         """
         action = found.action
         assert action is not None  # decide() returns IDLE before checking when there is none
-        tasks = [action, *from_cells(found.rest)]
+        tasks: list[Task] | None = None  # built at the first D-discrepancy: most have none
         answered: set[tuple[str, str, int]] = set()
         while True:
             discrepancy = self._discrepancy(state, found, events, answered)
             if discrepancy is None:
                 return None
+            if tasks is None:
+                tasks = [action, *from_cells(found.rest)]
             response = self.policy.respond(self.domain, discrepancy, state, tasks)
             if response is None or isinstance(response, Abandon):
                 response = response or Abandon()
@@ -278,7 +287,7 @@ class Agent:
                     continue
                 discrepancy = Discrepancy(kind, directive, witness, self.name, action,
                                           pending=self._cells, lookahead=self.lookahead)
-                by = self._overridden_by(directive.name, _chain(found.node))
+                by = self._overridden_by(directive.name, found.node)
                 if by is None:
                     return discrepancy
                 events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
@@ -296,7 +305,6 @@ class Agent:
         ``action`` is ``found.action``, known not to be None.
         """
         state, cells = found.projected, found.rest
-        chain = _chain(found.node)
         for depth in range(2, self.lookahead + 1):
             if cells is None:
                 return None
@@ -314,7 +322,7 @@ class Agent:
                 discrepancy = Discrepancy(PROJECTED, directive, witness, self.name,
                                           action, depth, ahead.action,
                                           pending=self._cells, lookahead=self.lookahead)
-                by = self._overridden_by(directive.name, chain)
+                by = self._overridden_by(directive.name, found.node)
                 if by is None:
                     return discrepancy
                 events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
@@ -322,11 +330,15 @@ class Agent:
             state, cells = ahead.projected, ahead.rest
         return None
 
-    def _overridden_by(self, directive: str, chain: tuple[tuple[Task, Any], ...]) -> str | None:
-        """Who overrode ``directive`` for the task being worked on, or None."""
+    def _overridden_by(self, directive: str, node: Any) -> str | None:
+        """Who overrode ``directive`` for the task being worked on (``node``'s chain), or None.
+
+        The chain is collected only when some override of ``directive`` exists.
+        """
         grants = self._overrides.get(directive)
         if not grants:
             return None
+        chain = _chain(node)
         current = self.tasks
         for task, by in grants:
             if task is None or task in current or any(task == t for t, _ in chain):

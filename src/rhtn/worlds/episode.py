@@ -159,6 +159,8 @@ def _play(
     records: list[dict[str, Any]] | None = [] if record else None
     kept: list[Decision] | None = [] if decisions else None
     outputs = writer is not None or records is not None
+    # Nobody reads a decision's chain unless it is written, recorded or kept.
+    record = outputs or kept is not None
 
     def emit(line: dict[str, Any]) -> None:
         if writer is not None:
@@ -183,11 +185,11 @@ def _play(
                 continue
             if timed:
                 started = clock()
-                decision = agent.decide(world.state, tick)
+                decision = agent.decide(world.state, tick, record=record)
                 deciding += clock() - started
                 decided += 1
             else:
-                decision = agent.decide(world.state, tick)
+                decision = agent.decide(world.state, tick, record=record)
             if kept is not None:
                 kept.append(decision)
             if outputs:
