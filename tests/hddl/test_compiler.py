@@ -71,3 +71,10 @@ def test_the_online_agent_decides_on_a_compiled_problem():
 def test_a_file_that_cannot_be_read_is_an_hddl_error(tmp_path):
     with pytest.raises(rhtn.hddl.HDDLError, match="cannot read the file"):
         load(tmp_path / "missing.hddl", COURIER[1])
+
+
+@pytest.mark.parametrize("switch", ["first_action", "static_subtasks"])
+def test_pruning_switches_change_the_work_not_the_plan(switch: str):
+    # Checking a precondition earlier only drops bindings under which the action would
+    # fail anyway: depth-first search finds the same first plan.
+    assert plan_of(load(*COURIER, **{switch: False})) == plan_of(load(*COURIER))

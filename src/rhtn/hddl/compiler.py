@@ -39,6 +39,7 @@ from rhtn.hddl.conditions import (
     Test,
     compile_matcher,
     compile_test,
+    conjuncts,
     free_variables,
     getter,
 )
@@ -103,17 +104,31 @@ class Compiled:
 
 
 def compile_problem(
-    domain_model: DomainModel, problem: ProblemModel, *, dejavu: bool = True
+    domain_model: DomainModel,
+    problem: ProblemModel,
+    *,
+    dejavu: bool = True,
+    first_action: bool = True,
+    static_subtasks: bool = True,
 ) -> Compiled:
     """Compile ``domain_model`` and ``problem`` into closures (see the module docstring).
 
-    ``dejavu=False`` turns the revisit pruning off.
+    The switches exist to measure what each choice buys: ``dejavu=False`` turns the
+    revisit pruning off; ``first_action=False`` stops matching a method's first
+    primitive subtask's precondition with the method's own (then it only binds that
+    subtask's free parameters); ``static_subtasks=False`` stops checking the static part
+    of later primitive subtasks' preconditions when the method is expanded.
     """
-    return _Compiler(domain_model, problem).run(dejavu)
+    return _Compiler(domain_model, problem, first_action, static_subtasks).run(dejavu)
 
 
 class _Compiler:
-    def __init__(self, domain_model: DomainModel, problem: ProblemModel) -> None:
+    def __init__(
+        self, domain_model: DomainModel, problem: ProblemModel, first_action: bool,
+        static_subtasks: bool,
+    ) -> None:
+        self.merge_first = first_action
+        self.merge_static = static_subtasks
         self.dm = domain_model
         self.pm = problem
         self.domain = Domain(domain_model.name or "hddl")
@@ -247,12 +262,27 @@ class _Compiler:
             mentioned |= free_variables(f)
         free = [v for v in params if v not in mentioned]
         subtasks = list(method.subtasks)
-        # A first primitive subtask runs in this very state: its precondition binds.
-        if subtasks and subtasks[0].name in dm.actions:
+        # A first primitive subtask runs in this very state: its precondition binds its
+        # free parameters and prunes bindings under which it would fail anyway.
+        if subtasks and subtasks[0].name in dm.actions and self.merge_first:
+            first = subtasks[0]
+            formulas.append(_instantiate(dm.actions[first.name], first.args))
+            free = [v for v in free if v not in first.args]
+        elif subtasks and subtasks[0].name in dm.actions:
             first = subtasks[0]
             if any(t in free for t in first.args):
                 formulas.append(_instantiate(dm.actions[first.name], first.args))
                 free = [v for v in free if v not in first.args]
+        # Static facts never change: the static part of every later primitive subtask's
+        # precondition can be checked (and bind) right here, once for the whole method.
+        if self.merge_static:
+            for sub in subtasks[1:]:
+                if sub.name in dm.actions:
+                    static = self._static_part(_instantiate(dm.actions[sub.name], sub.args))
+                    if static:
+                        formulas.extend(static)
+                        free = [v for v in free
+                                if not any(v in free_variables(f) for f in static)]
         deferred: dict[int, list[str]] = {}
         for var in free:
             uses = [k for k, sub in enumerate(subtasks) if var in sub.args]
@@ -272,6 +302,16 @@ class _Compiler:
         builders = [self._builder(sub, slots, k in deferred) for k, sub in enumerate(subtasks)]
         return _method_closure(method.name, eq_checks, const_checks, type_checks, head,
                                matcher, builders)
+
+    def _static_part(self, formula: Formula) -> list[Formula]:
+        """The top-level conjuncts of ``formula`` that only static predicates decide."""
+        out: list[Formula] = []
+        for f in conjuncts(formula):
+            atom = f.formula if isinstance(f, Not) else f
+            static = isinstance(atom, Atom) and atom.predicate not in self.layout.table
+            if static or isinstance(atom, Equal):
+                out.append(f)
+        return out
 
     def _builder(
         self, sub: Subtask, slots: dict[str, int], deferred: bool

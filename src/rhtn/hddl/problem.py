@@ -69,30 +69,34 @@ class Problem:
 
 
 def parse_problem(
-    text: str, domain: DomainModel, filename: str = "<problem>", *, dejavu: bool = True
+    text: str, domain: DomainModel, filename: str = "<problem>", **options: bool
 ) -> Problem:
-    """Read an HDDL problem of ``domain`` (a :class:`DomainModel`) and compile it."""
+    """Read an HDDL problem of ``domain`` (a :class:`DomainModel`) and compile it.
+
+    ``options`` are :func:`~rhtn.hddl.compiler.compile_problem`'s switches
+    (``dejavu=False`` and the like, to measure what each buys).
+    """
     model = read_problem(text, domain, filename)
-    return build(domain, model, dejavu=dejavu)
+    return build(domain, model, **options)
 
 
-def build(domain: DomainModel, model: ProblemModel, *, dejavu: bool = True) -> Problem:
-    """Compile read models into a :class:`Problem` (``dejavu=False``: no revisit pruning)."""
-    compiled = compile_problem(domain, model, dejavu=dejavu)
+def build(domain: DomainModel, model: ProblemModel, **options: bool) -> Problem:
+    """Compile read models into a :class:`Problem` (``options`` as :func:`parse_problem`)."""
+    compiled = compile_problem(domain, model, **options)
     return Problem(domain, model, compiled.domain, compiled.state, compiled.tasks,
                    model.goal, compiled.objects, compiled.layout)
 
 
-def load(domain_path: str | Path, problem_path: str | Path, *, dejavu: bool = True) -> Problem:
+def load(domain_path: str | Path, problem_path: str | Path, **options: bool) -> Problem:
     """Read an HDDL domain file and problem file and compile them into a :class:`Problem`.
 
     Raises :class:`~rhtn.errors.HDDLError` (naming the file and line) on bad input,
-    including a file that cannot be read.
+    including a file that cannot be read. ``options`` as :func:`parse_problem`.
     """
     domain_text = _read(domain_path)
     problem_text = _read(problem_path)
     domain = read_domain(domain_text, str(domain_path))
-    return parse_problem(problem_text, domain, str(problem_path), dejavu=dejavu)
+    return parse_problem(problem_text, domain, str(problem_path), **options)
 
 
 def _read(path: str | Path) -> str:
