@@ -157,3 +157,15 @@ def test_five_agents_sharing_a_cell_still_paint_at_the_smallest_cell_size():
     tick["agents"] = [dict(a, cell=corner) for a in tick["agents"]]
     image = paint(episode, tick, cell_px=8)
     assert image.shape == (episode["height"] * 8, episode["width"] * 8, 3)
+
+
+def test_agents_sharing_a_cell_show_as_one_full_disc_with_a_count_badge(trace):
+    tick = dict(trace.ticks[0])
+    tick["agents"] = [dict(a, cell=[5, 3]) for a in tick["agents"]]  # both on a free cell
+    image = paint(trace.episode, tick, cell_px=C)
+    assert disc_colours(image, (5, 3), C) == {PINK}  # agent 0's disc, full size
+    r = max(4.0, C * 0.22)
+    badge = (round(3 * C + r * 0.3), round(6 * C - r))  # inside the badge, beside its "2"
+    assert tuple(image[badge[0], badge[1]]) == rgb("badge")
+    alone = dict(tick, agents=tick["agents"][:1])
+    assert tuple(paint(trace.episode, alone, cell_px=C)[badge[0], badge[1]]) != rgb("badge")

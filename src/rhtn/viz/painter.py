@@ -11,7 +11,6 @@ rendering all call :func:`paint`, so every picture of a state agrees.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any
@@ -247,9 +246,12 @@ def _agents(
     start: tuple[int, ...],
     c: int,
 ) -> None:
-    """Agents as discs with their ids; several on one cell share it in a small grid.
+    """Agents as discs with their ids; several on one cell show as one disc and a count.
 
-    Agents on the start cell are counted by its "5s" label instead, as in the paper.
+    The disc is that of the agent with the lowest id, full size, and a badge in the
+    cell's top-right corner says how many share the cell (tiny discs side by side could
+    not be told apart). Agents on the start cell are counted by its "5s" label instead,
+    as in the paper.
     """
     by_cell: dict[tuple[int, int], list[Mapping[str, Any]]] = {}
     for agent in agents:
@@ -257,14 +259,20 @@ def _agents(
         if cell != start:
             by_cell.setdefault(cell, []).append(agent)
     for (x, y), group in by_cell.items():
-        per_row = math.ceil(math.sqrt(len(group)))
-        slot = c / per_row
-        for k, agent in enumerate(group):
-            cx = x * c + slot * (k % per_row) + slot / 2
-            cy = y * c + slot * (k // per_row) + slot / 2
-            # Keep a visible disc however small the cell: a margin may not eat the radius.
-            radius = max(1.0, slot / 2 - max(1.5, c / 12))
-            _disc(draw, agent, colours[agent["id"]], cx, cy, radius, c)
+        first = min(group, key=lambda agent: str(agent["id"]))
+        # Keep a visible disc however small the cell: a margin may not eat the radius.
+        radius = max(1.0, c / 2 - max(1.5, c / 12))
+        _disc(draw, first, colours[first["id"]], x * c + c / 2, y * c + c / 2, radius, c)
+        if len(group) > 1:
+            _badge(draw, len(group), x, y, c)
+
+
+def _badge(draw: ImageDraw.ImageDraw, count: int, x: int, y: int, c: int) -> None:
+    """A small dark circle with ``count`` in it, in the top-right corner of cell (x, y)."""
+    r = max(4.0, c * 0.22)
+    cx, cy = (x + 1) * c - r, y * c + r
+    draw.ellipse((cx - r, cy - r, cx + r, cy + r), fill=rgb("badge"), outline=rgb("background"))
+    _text(draw, (cx, cy), str(count), load_font(max(7, int(r * 1.4))), rgb("badge_text"))
 
 
 def _disc(

@@ -24,6 +24,8 @@ PALETTE: dict[str, str] = {
     "highlight": "#ffd600",  # the agent and zone an explained event is about
     "rejected": "#d50000",  # the move a directive refused
     "chosen": "#00a152",  # the move the repair took instead
+    "badge": "#263238",  # the count of agents sharing a cell
+    "badge_text": "#ffffff",
 }
 """Named colours as CSS hex strings."""
 
