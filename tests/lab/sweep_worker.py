@@ -4,12 +4,13 @@
 
 Runs a serial sweep of one O-RESCHU cell with an episode function that sleeps ``DELAY``
 seconds (a stand-in for a real, slower episode), one episode per chunk, after waiting
-for ``GO_FILE`` to exist (so that several workers start at once). Prints the number of
-episodes this process ran.
+for ``GO_FILE`` to exist (so that several workers start at once; each first leaves a
+``ready-PID`` file beside it). Prints the number of episodes this process ran.
 """
 
 from __future__ import annotations
 
+import os
 import random
 import sys
 import time
@@ -31,7 +32,9 @@ def main() -> None:
 
     out, episodes = sys.argv[1], int(sys.argv[2])
     if len(sys.argv) > 4:
-        while not Path(sys.argv[4]).exists():
+        go = Path(sys.argv[4])
+        go.with_name(f"ready-{os.getpid()}").touch()  # imported, at the start line
+        while not go.exists():
             time.sleep(0.01)
     grid = Grid(("oreschu",), ("adaptive",), (0.0,), episodes, base_seed=5)
     result = run_sweep(grid, out, backend="serial", chunk=1, episode_fn=slow_episode)
