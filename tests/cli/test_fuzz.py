@@ -7,8 +7,10 @@ in-process in a fresh sandbox folder holding a results directory, a folder and a
 file drawn by hypothesis: valid, truncated, mutated, nested deep or holding huge
 numbers. Argument values come from a pool of names and numbers that the commands know
 and of nonsense (negative, huge, NaN, empty). Sweeps use a deterministic stand-in
-episode function (as tests/lab/test_executors.py does), so that ``reproduce``'s 6,600
-episodes take seconds; its output is checked like any other.
+episode function (as tests/lab/test_executors.py does), and the bound on a sweep's size
+is lowered to :data:`FUZZ_SWEEP_EPISODES` here, so no example runs for long: a larger
+grid (``reproduce``'s 6,600 episodes among them) takes the refusal path of that bound,
+which must exit 2 and write nothing like any other.
 """
 
 from __future__ import annotations
@@ -34,13 +36,19 @@ from rhtn.cli import build_parser, main
 # figures or sweeps the paper's grid.
 EXAMPLES = {"reproduce": 2, "report": 4, "plot": 4, "render": 12, "sweep": 10}
 DEFAULT_EXAMPLES = 25
+# The most episodes a sweep may hold in these examples (rhtn.limits.MAX_SWEEP_EPISODES).
+FUZZ_SWEEP_EPISODES = 500
 # Exit statuses beyond 0 and 2 that a subcommand documents: rhtn plan exits 1 when the
 # problem has no plan and 3 when its time runs out, rhtn verify 1 for a plan that does
 # not solve its problem: answers, not failures.
 EXIT_STATUSES = {"plan": (0, 1, 2, 3), "verify": (0, 1, 2)}
 # Options given first (the drawn ones may repeat and override them): without one,
 # the command would refuse nearly every example for the same reason.
-GIVEN = {"render": ("--out", "map.png"), "reproduce": ("--replicates", "1", "--backend", "serial")}
+GIVEN = {
+    "render": ("--out", "map.png"),
+    "sweep": ("--episodes", "2", "--p", "0:0.5:0.25"),
+    "reproduce": ("--replicates", "1", "--backend", "serial"),
+}
 # Options left out, with why: each would run real episodes for minutes.
 LEFT_OUT = {("reproduce", "--extended"): "times real decisions of every variant"}
 
@@ -243,5 +251,6 @@ def test_every_subcommand_exits_0_or_2_without_a_traceback_or_a_partial_write(
     name, monkeypatch
 ):
     monkeypatch.setattr(rhtn, "run_episode", _stand_in_episode)
+    monkeypatch.setattr("rhtn.lab.grid.MAX_SWEEP_EPISODES", FUZZ_SWEEP_EPISODES)
     monkeypatch.setenv("RAY_ADDRESS", "")
     _fuzz(name)()
