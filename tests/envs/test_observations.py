@@ -79,3 +79,21 @@ def test_the_layer_space_holds_every_observation_of_its_grid():
     space = layer_space(len(ORESCHU_LAYERS), 4, 4)
     assert space.shape == (4, 4, 4) and space.dtype == np.float32
     assert all(oreschu_observation(world, i) in space for i in range(3))
+
+
+def test_the_fast_observations_are_the_registry_layers_painted():
+    from rhtn.envs.world import observe
+    from rhtn.worlds import Monster, Oreschu
+    from rhtn.worlds.registry import MONSTER, ORESCHU
+
+    for p, seed in ((0.0, 1), (0.3, 4)):
+        oreschu = Oreschu(p=p)
+        oreschu.reset(seed)
+        oreschu.step(["down", "right", "up", "left", "stay"])
+        painted = observe(ORESCHU, oreschu)
+        for agent in range(5):
+            assert (oreschu_observation(oreschu, agent) == painted[agent]).all()
+        monster = Monster(p=p)
+        monster.reset(seed)
+        monster.step(["right"])
+        assert (monster_observation(monster) == observe(MONSTER, monster)[0]).all()

@@ -25,9 +25,12 @@ HELP = "Draw an episode: one tick as a PNG (--out), the whole episode as a GIF (
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Declare ``rhtn render``'s arguments."""
+    """Declare ``rhtn render``'s arguments: the worlds are the registry's."""
+    from rhtn.worlds.registry import WORLDS
+
     parser.add_argument(
-        "world", nargs="?", metavar="WORLD", help="oreschu or monster (or use --from-trace)"
+        "world", nargs="?", metavar="WORLD",
+        help=f"{' or '.join(WORLDS)} (or use --from-trace)",
     )
     parser.add_argument(
         "--agent", default="adaptive",
@@ -103,7 +106,11 @@ def _episode(args: argparse.Namespace) -> EpisodeTrace:
             raise ConfigError("--set changes a world to play; a recorded trace is drawn as it is")
         return load_trace(args.from_trace)
     if not args.world:
-        raise ConfigError("give a WORLD to play (oreschu or monster) or --from-trace TRACE")
+        from rhtn.worlds.registry import WORLDS
+
+        raise ConfigError(
+            f"give a WORLD to play ({' or '.join(WORLDS)}) or --from-trace TRACE"
+        )
     from rhtn.limits import check_image_size
     from rhtn.worlds import run_episode
     from rhtn.worlds.registry import make_config, settings_from_text

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from rhtn.worlds.grid import MOVES, unknown_move
-from rhtn.worlds.simulator import ACTIVE, GridWorld
+from rhtn.worlds.simulator import GridWorld
 
 
 @dataclass(frozen=True, slots=True)
@@ -142,10 +142,11 @@ class WorldDriver:
     def play_tick(self, moves: Sequence[str]) -> list[Turn]:
         """One tick: ``moves[i]`` proposed to agent ``i``; returns the turns of the active agents.
 
-        The same loop as :func:`rhtn.run_episode`: in id order, each agent that is still
-        active when its turn comes executes its order (the move, or the abandonment), the
-        tick stops early once the episode is over (MONSTER's NPC died), and then the
-        hazards respawn and the tick count advances.
+        The world's own tick loop (:meth:`~rhtn.worlds.GridWorld.play_tick`, the one
+        :func:`rhtn.run_episode` plays too): in id order, each agent that is still active
+        when its turn comes executes its order (the move, or the abandonment), the tick
+        stops early once the episode is over (MONSTER's NPC died), and then the hazards
+        respawn and the tick count advances.
         """
         world = self.world
         if world.done:
@@ -162,10 +163,9 @@ class WorldDriver:
         turns: list[Turn] = []
         executed: list[Order] = []
         self._history.append(executed)
-        status = world.status
-        for agent, move in enumerate(moves):
-            if status[agent] != ACTIVE:
-                continue
+
+        def turn(agent: int) -> None:
+            move = moves[agent]
             order = Order(move) if guard is None else guard(world, agent, move)
             executed.append(order)
             before = world.measures()
@@ -176,9 +176,8 @@ class WorldDriver:
             after = world.measures()
             changes = {k: v - before[k] for k, v in after.items() if v != before[k]}
             turns.append(Turn(agent, move, order, changes))
-            if world.done:
-                break
-        world.end_tick()
+
+        world.play_tick(turn)
         for agent, cell in enumerate(world.state.cells):
             path = self.paths.setdefault(agent, [])
             if not path or path[-1] != list(cell):

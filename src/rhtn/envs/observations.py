@@ -19,6 +19,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from rhtn.worlds.registry import MONSTER, ORESCHU
+
 if TYPE_CHECKING:
     from gymnasium import spaces
 
@@ -26,11 +28,11 @@ if TYPE_CHECKING:
     from rhtn.worlds.monster import Monster
     from rhtn.worlds.oreschu import Oreschu
 
-ORESCHU_LAYERS: tuple[str, ...] = ("own", "others", "red_zones", "destination")
-"""The layers of an O-RESCHU agent's observation, in order."""
+ORESCHU_LAYERS: tuple[str, ...] = ORESCHU.layer_names
+"""The layers of an O-RESCHU agent's observation, in order (its registry entry's)."""
 
-MONSTER_LAYERS: tuple[str, ...] = ("npc", "monsters", "goal", "gold")
-"""The layers of the MONSTER NPC's observation, in order."""
+MONSTER_LAYERS: tuple[str, ...] = MONSTER.layer_names
+"""The layers of the MONSTER NPC's observation, in order (its registry entry's)."""
 
 
 def layer_space(layers: int, width: int, height: int) -> spaces.Box:

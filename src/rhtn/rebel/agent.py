@@ -10,7 +10,7 @@ Executed actions are never backtracked over.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Iterator, Sequence
 from typing import Any
 
 from rhtn.errors import ConfigError, DomainError, KeptViolationError, RepairLoopError
@@ -33,7 +33,7 @@ from rhtn.rebel.decision import (
 )
 from rhtn.rebel.directives import IMMEDIATE, PROJECTED, Discrepancy
 from rhtn.rebel.policies import PolicyLike, as_policy
-from rhtn.rebel.repairs import Abandon
+from rhtn.rebel.repairs import Abandon, as_response
 
 
 class Agent:
@@ -149,10 +149,7 @@ class Agent:
         for _ in range(self.max_repairs + 1):
             if self._cells is None:
                 return Decision(self.name, IDLE, None, (), tuple(events), tick, task)
-            found = seek_first_action(
-                self.domain, state, self._cells, serial=self._serial,
-                max_expansions=self.max_expansions,
-            )
+            found = self._r_seek_plan(state)
             if found is None:
                 self._cells = None
                 return Decision(self.name, FAILED, None, (), tuple(events), tick, task)
@@ -180,6 +177,12 @@ class Agent:
             f"one decision without settling; last events: "
             + "; ".join(e.sentence(self.name, self.domain.format_task) for e in events[-3:])
         )
+
+    def _r_seek_plan(self, state: Any) -> FirstAction | None:
+        """RSeekPlan up to line 10 of Algorithm 1: decompose the task list in ``state`` to its
+        first applicable action ``a0`` (None when no decomposition reaches one)."""
+        return seek_first_action(self.domain, state, self._cells, serial=self._serial,
+                                 max_expansions=self.max_expansions)
 
     def _check_declared(self, tasks: list[Task], discrepancy: Discrepancy) -> None:
         """Refuse a repaired task list naming a task the domain does not declare.
@@ -221,23 +224,22 @@ class Agent:
                 return None
             if tasks is None:
                 tasks = [action, *from_cells(found.rest)]
-            response = self.policy.respond(self.domain, discrepancy, state, tasks)
-            if response is None or isinstance(response, Abandon):
-                response = response or Abandon()
+            response = as_response(
+                self.policy.respond(self.domain, discrepancy, state, tasks),
+                f"the policy {self.policy!r}",
+            )
+            if isinstance(response, Abandon):
                 events.append(_event(discrepancy, ABANDONED, note=response.note,
                                      alternatives=response.alternatives,
                                      stop=response.stop))
                 return ABANDONED
-            new_tasks = list(response.tasks) if not isinstance(response, list) else [
-                check_task(t, "the policy's repair") for t in response
-            ]
+            new_tasks = list(response.tasks)
             self._check_declared(new_tasks, discrepancy)
-            note = getattr(response, "note", "")
+            note = response.note
             if new_tasks != tasks:
                 events.append(_event(
-                    discrepancy, REPAIRED, replacement=getattr(response, "replacement", None),
-                    alternatives=getattr(response, "alternatives", ()),
-                    note=note, tasks=tuple(new_tasks)))
+                    discrepancy, REPAIRED, replacement=response.replacement,
+                    alternatives=response.alternatives, note=note, tasks=tuple(new_tasks)))
                 return new_tasks
             event = _event(discrepancy, UNCHANGED, note=note)
             events.append(event)
@@ -256,79 +258,67 @@ class Agent:
         The same checks as RepairTasksIfNeeded's (lines 26-31), on s and on a0(s), but
         nothing is answered: the events only make Compliant's violations visible.
         """
-        action = found.action
-        assert action is not None  # decide() returns IDLE before checking when there is none
         ignored_by = type(self.policy).__name__
-        for kind, checked in ((IMMEDIATE, state), (PROJECTED, found.projected)):
-            for directive in self.domain.directives:
-                witness = directive.predicate(checked, self.name)
-                if witness:
-                    discrepancy = Discrepancy(kind, directive, witness, self.name, action,
-                                              pending=self._cells, lookahead=self.lookahead)
-                    events.append(_event(discrepancy, IGNORED, note=ignored_by))
+        for discrepancy in self._violations(state, found, 1, frozenset()):
+            events.append(_event(discrepancy, IGNORED, note=ignored_by))
 
     def _discrepancy(
         self, state: Any, found: FirstAction, events: list[DirectiveEvent],
         answered: set[tuple[str, str, int]],
     ) -> Discrepancy | None:
-        """RepairTasksIfNeeded's checks (lines 26-31): every directive on s, then on a0(s).
+        """RepairTasksIfNeeded's checks (lines 26-31): the first D-discrepancy to answer.
 
         D-discrepancies in ``answered`` (already answered, or overridden, in this trip)
         are passed over; an overridden one is recorded once and added to ``answered``.
         """
+        for discrepancy in self._violations(state, found, self.lookahead, answered):
+            by = self._overridden_by(discrepancy.directive.name, found.node)
+            if by is None:
+                return discrepancy
+            events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
+            answered.add(_key(discrepancy))
+        return None
+
+    def _violations(
+        self, state: Any, found: FirstAction, lookahead: int,
+        skip: Collection[tuple[str, str, int]],
+    ) -> Iterator[Discrepancy]:
+        """Every D-discrepancy of ``a0``, in the order RepairTasksIfNeeded checks them.
+
+        Each directive on s (immediate), then on a0(s) (projected), then, ``lookahead``
+        actions ahead, on pi_k(s) for k = 2..lookahead, decomposing ahead and executing
+        nothing (paper Table 1, row 2). Lazy: the look-ahead decomposes only as far as the
+        caller reads. Keys in ``skip`` (:func:`_key`) are not checked.
+        """
         action = found.action
         assert action is not None  # decide() returns IDLE before checking when there is none
+        directives = self.domain.directives
         for kind, checked in ((IMMEDIATE, state), (PROJECTED, found.projected)):
-            for directive in self.domain.directives:
-                if (kind, directive.name, 1) in answered:
+            for directive in directives:
+                if (kind, directive.name, 1) in skip:
                     continue
                 witness = directive.predicate(checked, self.name)
-                if not witness:
-                    continue
-                discrepancy = Discrepancy(kind, directive, witness, self.name, action,
-                                          pending=self._cells, lookahead=self.lookahead)
-                by = self._overridden_by(directive.name, found.node)
-                if by is None:
-                    return discrepancy
-                events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
-                answered.add(_key(discrepancy))
-        if self.lookahead > 1:
-            return self._look_ahead(found, action, events, answered)
-        return None
-
-    def _look_ahead(
-        self, found: FirstAction, action: Task, events: list[DirectiveEvent],
-        answered: set[tuple[str, str, int]],
-    ) -> Discrepancy | None:
-        """Check pi_k(s) for k = 2..lookahead by decomposing ahead, executing nothing.
-
-        ``action`` is ``found.action``, known not to be None.
-        """
-        state, cells = found.projected, found.rest
-        for depth in range(2, self.lookahead + 1):
+                if witness:
+                    yield Discrepancy(kind, directive, witness, self.name, action,
+                                      pending=self._cells, lookahead=self.lookahead)
+        projected, cells = found.projected, found.rest
+        for depth in range(2, lookahead + 1):
             if cells is None:
-                return None
+                return
             # A negative serial keeps these projected nodes apart from the decision's own.
-            ahead = seek_first_action(self.domain, state, cells, serial=-self._serial,
+            ahead = seek_first_action(self.domain, projected, cells, serial=-self._serial,
                                       max_expansions=self.max_expansions)
             if ahead is None or ahead.action is None:
-                return None
-            for directive in self.domain.directives:
-                if (PROJECTED, directive.name, depth) in answered:
+                return
+            for directive in directives:
+                if (PROJECTED, directive.name, depth) in skip:
                     continue
                 witness = directive.predicate(ahead.projected, self.name)
-                if not witness:
-                    continue
-                discrepancy = Discrepancy(PROJECTED, directive, witness, self.name,
-                                          action, depth, ahead.action,
-                                          pending=self._cells, lookahead=self.lookahead)
-                by = self._overridden_by(directive.name, found.node)
-                if by is None:
-                    return discrepancy
-                events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
-                answered.add(_key(discrepancy))
-            state, cells = ahead.projected, ahead.rest
-        return None
+                if witness:
+                    yield Discrepancy(PROJECTED, directive, witness, self.name, action, depth,
+                                      ahead.action, pending=self._cells,
+                                      lookahead=self.lookahead)
+            projected, cells = ahead.projected, ahead.rest
 
     def _overridden_by(self, directive: str, node: Any) -> str | None:
         """Who overrode ``directive`` for the task being worked on (``node``'s chain), or None.

@@ -1,10 +1,18 @@
-"""One episode of a world, played by R-HTN agents: :func:`run_episode` and :class:`Episode`.
+"""One episode of a world, played by R-HTN agents: :class:`Episode`, and its two shortcuts.
 
-Each tick, every active agent takes one R-HTN decision (:meth:`rhtn.rebel.Agent.decide`)
-on the state the agents before it left, in id order, and the simulator executes it: the
-chosen move, or the abandonment. Then the hazards respawn. Whenever the simulated user
-gives an agent a new goal (MONSTER's second gold cell), the agent is assigned
-``reach(agent, goal)``.
+``run_episode(world, agent, p, seed, ...)`` is ``Episode(world, agent, p, seed, ...).run()``;
+``play(world, agent, ...)`` is ``Episode.on(world, agent, ...).run()`` for a world already
+reset or set up (a hand-drawn map). One path plays every episode:
+
+- each tick is the simulator's own (:meth:`rhtn.worlds.GridWorld.play_tick`, the loop
+  ``GridWorld.step`` and ``rhtn.envs``' driver run too): every active agent takes its
+  turn in id order, on the state the agents before it left, then the hazards respawn;
+- an agent's turn is one R-HTN decision (:meth:`rhtn.rebel.Agent.decide`), which the
+  simulator executes (the chosen move, or the abandonment); whenever the simulated user
+  gives the agent a new goal (MONSTER's second gold cell), it is assigned
+  ``reach(agent, goal)``;
+- what the episode writes goes to one sink, :class:`Outputs`: the JSON Lines trace, the
+  records kept for the caller, the decisions kept.
 
 Beyond the paper: the agent variants of :mod:`rhtn.worlds.variants` by name, an agent's
 ``lookahead`` (how many actions ahead it checks for projected D-discrepancies) and
@@ -26,9 +34,12 @@ from rhtn.rebel.decision import ABANDONED, ACTED, Decision
 from rhtn.rebel.policies import PolicyLike
 from rhtn.rebel.trace import TraceWriter
 from rhtn.worlds.registry import gap_setting, make_config, world_named
-from rhtn.worlds.simulator import ACTIVE, GridWorld
+from rhtn.worlds.simulator import GridWorld
 from rhtn.worlds.streams import check_seed
 from rhtn.worlds.variants import Chosen, choose
+
+OnTick = Callable[[GridWorld], None]
+"""``on_tick(world)``: called after the start and after every tick (pictures, text)."""
 
 
 def reach_tasks(agent: int, goal: int | None) -> list[Task]:
@@ -46,12 +57,81 @@ def world_settings(world: str, gap: int | None, config: dict[str, Any]) -> dict[
     return {**config, name: value}
 
 
+def _check_trace(trace: object) -> str | Path | TraceWriter | None:
+    if trace is not None and not isinstance(trace, str | Path | TraceWriter):
+        raise ConfigError(f"trace must be a path or a TraceWriter, not {trace!r}")
+    return trace
+
+
+class Outputs:
+    """The episode's sink: its trace records to a writer and to a list, its decisions kept.
+
+    With neither a writer nor a list no record is built at all, so a sweep's episodes
+    pay nothing for traces they do not keep.
+
+    Attributes:
+        records: the records kept for the caller, or None.
+        decisions: the decisions kept for the caller, or None.
+        wanted: True when trace records go anywhere.
+        reads_decisions: True when anything reads the decisions (their chains included).
+    """
+
+    def __init__(
+        self, writer: TraceWriter | None = None, *, record: bool = False, decisions: bool = False
+    ) -> None:
+        self._writer = writer
+        self.records: list[dict[str, Any]] | None = [] if record else None
+        self.decisions: list[Decision] | None = [] if decisions else None
+        self.wanted = writer is not None or record
+        # Nobody reads a decision's chain unless it is written, recorded or kept.
+        self.reads_decisions = self.wanted or decisions
+
+    def emit(self, record: dict[str, Any]) -> None:
+        """Write one trace record wherever records go."""
+        if self._writer is not None:
+            self._writer.write_record(record)
+        if self.records is not None:
+            self.records.append(record)
+
+    def decision(self, decision: Decision, formatter: Callable[[Task], str]) -> None:
+        """Keep ``decision`` if asked, and write its record if records go anywhere."""
+        if self.decisions is not None:
+            self.decisions.append(decision)
+        if self.wanted:
+            self.emit(decision.to_dict(formatter))
+
+
 class Episode:
     """One episode: a world, an agent variant, p and a seed; :meth:`run` plays it.
 
-    Args mirror :func:`run_episode`. The world is built (and the configuration checked)
-    at once; :meth:`run` resets it with the seed and plays to the end. ``episode.world``
-    is the simulator, for pictures of the state after every tick (``on_tick``).
+    Args:
+        world: a world's name (``"oreschu"``, ``"monster"``, a plugin's: see
+            :data:`rhtn.worlds.registry.WORLDS`).
+        agent: a variant's name (``"compliant"``, ``"nonadaptive"``, ``"adaptive"``,
+            ``"adaptive-plan"``, ``"adaptive-wait"``, a plugin's; see
+            :mod:`rhtn.worlds.variants`), a Policy class or a Policy object.
+        p: the probability that each hazard respawns at each tick.
+        seed: the episode's seed (a non-negative integer); the same world, settings and
+            seed give the same map for every agent.
+        lookahead: how many actions ahead the agents check for projected
+            D-discrepancies (1: the paper's agents).
+        patience: ``adaptive-wait``'s bound, the most ticks it waits per goal (default
+            :data:`rhtn.worlds.patience.DEFAULT_PATIENCE`).
+        gap: the least number of free cells between two hazards, in any world (it sets
+            ``zone_gap``, ``monster_gap``, ...; 0 lets hazards touch).
+        trace: a path or a :class:`~rhtn.rebel.trace.TraceWriter` to write the JSON Lines
+            trace to (``docs/trace-format.md``).
+        record: also return the trace records as a list under ``"records"``.
+        decisions: also return every :class:`~rhtn.rebel.decision.Decision` under
+            ``"decisions"``.
+        timed: also return ``"decision_seconds"``, the wall-clock seconds spent in the
+            agents' decisions, and ``"decision_count"``, how many there were (not a
+            measure: it varies from run to run).
+        **config: settings of the world's configuration (``energy=50``, ``zones=5``);
+            an unknown one raises :class:`~rhtn.errors.ConfigError` naming the valid ones.
+
+    Everything is checked here, once: the world is built, the configuration validated.
+    ``episode.world`` is the simulator, for pictures of the state after every tick.
     """
 
     def __init__(
@@ -71,164 +151,144 @@ class Episode:
         **config: Any,
     ) -> None:
         info = world_named(world)
-        self.agent = choose(agent, patience=patience, lookahead=lookahead)
-        self.seed = check_seed(seed)
+        self.agent: Chosen = choose(agent, patience=patience, lookahead=lookahead)
+        self.seed: int | None = check_seed(seed)
         settings = world_settings(info.name, gap, config)
         self.world: GridWorld = info.simulator(make_config(info.name, p=p, **settings))
-        if trace is not None and not isinstance(trace, str | Path | TraceWriter):
-            raise ConfigError(f"trace must be a path or a TraceWriter, not {trace!r}")
-        self.trace: str | Path | TraceWriter | None = trace
+        self.trace = _check_trace(trace)
         self.record = record
         self.keep_decisions = decisions
         self.timed = timed
 
-    def run(self, on_tick: Callable[[GridWorld], None] | None = None) -> dict[str, Any]:
-        """Reset the world with the seed and play the episode; return its measures.
+    @classmethod
+    def on(
+        cls,
+        world: GridWorld,
+        agent: PolicyLike = "adaptive",
+        *,
+        lookahead: int = 1,
+        patience: int | None = None,
+        trace: str | Path | TraceWriter | None = None,
+        record: bool = False,
+        decisions: bool = False,
+        timed: bool = False,
+    ) -> Episode:
+        """The episode of ``world`` as it stands (reset, or set up on a drawn map): :meth:`run`
+        plays it from there, without resetting it. Arguments as :class:`Episode`'s."""
+        episode = cls.__new__(cls)
+        episode.agent = choose(agent, patience=patience, lookahead=lookahead)
+        episode.seed = None  # the world is played as it stands
+        episode.world = world
+        episode.trace = _check_trace(trace)
+        episode.record = record
+        episode.keep_decisions = decisions
+        episode.timed = timed
+        return episode
 
-        ``on_tick(world)`` is called after the start and after every tick.
+    def run(self, on_tick: OnTick | None = None) -> dict[str, Any]:
+        """Play the episode (after resetting the world with the seed) and return its measures.
+
+        The result is ``{"domain", "agent", "p", "seed", "ticks", ...}`` with the world's
+        measures (:attr:`rhtn.worlds.registry.WorldInfo.measures`): the object
+        ``rhtn run --json`` prints and the trace's last line holds. ``on_tick(world)``
+        is called after the start and after every tick.
         """
-        self.world.reset(self.seed)
-        return _played(self.world, self.agent, self.trace, self.record, self.keep_decisions,
-                       self.timed, on_tick)
+        if self.seed is not None:
+            self.world.reset(self.seed)
+        trace = self.trace
+        writer = TraceWriter(trace) if isinstance(trace, str | Path) else trace
+        try:
+            outputs = Outputs(writer, record=self.record, decisions=self.keep_decisions)
+            return _Play(self.world, self.agent, outputs, self.timed).run(on_tick)
+        finally:
+            if writer is not None and writer is not trace:
+                writer.close()
 
 
-def play(
-    world: GridWorld,
-    agent: PolicyLike = "adaptive",
-    *,
-    lookahead: int = 1,
-    patience: int | None = None,
-    trace: str | Path | TraceWriter | None = None,
-    record: bool = False,
-    decisions: bool = False,
-    timed: bool = False,
-    on_tick: Callable[[GridWorld], None] | None = None,
-) -> dict[str, Any]:
-    """Play ``world``, already reset or set up, to the end of its episode with R-HTN agents.
+class _Play:
+    """An episode in play: the agents, their goals, the decision clock, the sink."""
 
-    Each agent is an :class:`~rhtn.rebel.agent.Agent` of the world's domain for the
-    variant's repair (:meth:`~rhtn.worlds.GridWorld.domain_for`) under the ``agent``
-    policy, looking ``lookahead`` actions ahead, given ``reach(agent, goal)`` for its
-    goal. Arguments and result are those of :func:`run_episode`; ``on_tick(world)`` is
-    called after the start and after every tick.
-    """
-    return _played(world, choose(agent, patience=patience, lookahead=lookahead), trace, record,
-                   decisions, timed, on_tick)
+    def __init__(self, world: GridWorld, chosen: Chosen, outputs: Outputs, timed: bool) -> None:
+        self.world = world
+        self.chosen = chosen
+        self.outputs = outputs
+        self.domain = world.domain_for(chosen.strategy)
+        lookahead = chosen.strategy.lookahead
+        self.assigned = list(world.state.goals)
+        self.agents = [
+            Agent(self.domain, chosen.policy, name=i, tasks=reach_tasks(i, goal),
+                  lookahead=lookahead)
+            for i, goal in enumerate(self.assigned)
+        ]
+        self.timed = timed
+        self.deciding = 0.0
+        self.decided = 0
 
-
-def _played(
-    world: GridWorld,
-    agent: Chosen,
-    trace: str | Path | TraceWriter | None,
-    record: bool,
-    decisions: bool,
-    timed: bool,
-    on_tick: Callable[[GridWorld], None] | None,
-) -> dict[str, Any]:
-    if trace is not None and not isinstance(trace, str | Path | TraceWriter):
-        raise ConfigError(f"trace must be a path or a TraceWriter, not {trace!r}")
-    writer = TraceWriter(trace) if isinstance(trace, str | Path) else trace
-    try:
-        return _play(world, agent, writer, record, decisions, timed, on_tick)
-    finally:
-        if writer is not None and writer is not trace:
-            writer.close()
-
-
-def _play(
-    world: GridWorld,
-    chosen: Chosen,
-    writer: TraceWriter | None,
-    record: bool,
-    decisions: bool,
-    timed: bool,
-    on_tick: Callable[[GridWorld], None] | None,
-) -> dict[str, Any]:
-    policy, strategy = chosen.policy, chosen.strategy
-    domain = world.domain_for(strategy)
-    fmt = domain.format_task
-    lookahead = strategy.lookahead
-    agents = [
-        Agent(domain, policy, name=i, tasks=reach_tasks(i, goal), lookahead=lookahead)
-        for i, goal in enumerate(world.state.goals)
-    ]
-    clock = time.perf_counter
-    deciding = 0.0
-    decided = 0
-    assigned = list(world.state.goals)
-    records: list[dict[str, Any]] | None = [] if record else None
-    kept: list[Decision] | None = [] if decisions else None
-    outputs = writer is not None or records is not None
-    # Nobody reads a decision's chain unless it is written, recorded or kept.
-    record = outputs or kept is not None
-
-    def emit(line: dict[str, Any]) -> None:
-        if writer is not None:
-            writer.write_record(line)
-        if records is not None:
-            records.append(line)
-
-    if outputs:
-        head = world.episode_record(chosen.name)
-        options = strategy.agent_options()
-        if options:
-            head["agent_options"] = options
-        emit(head)
-        emit(world.tick_record())
-    if on_tick is not None:
-        on_tick(world)
-    status = world.status
-    while not world.done:
-        tick = world.tick + 1
-        for i, agent in enumerate(agents):
-            if status[i] != ACTIVE:
-                continue
-            if timed:
-                started = clock()
-                decision = agent.decide(world.state, tick, record=record)
-                deciding += clock() - started
-                decided += 1
-            else:
-                decision = agent.decide(world.state, tick, record=record)
-            if kept is not None:
-                kept.append(decision)
-            if outputs:
-                emit(decision.to_dict(fmt))
-            if decision.status == ACTED:
-                world.act(i, decision.action[0])  # type: ignore[index]
-            elif decision.status == ABANDONED:
-                world.abandon(i, stopped=_stops(decision))
-            else:  # idle or failed: nothing left to pursue
-                world.abandon(i)
-            goal = world.state.goals[i]
-            if goal != assigned[i]:
-                assigned[i] = goal
-                agent.assign(reach_tasks(i, goal))
-            if world.done:
-                break
-        world.end_tick()
-        if outputs:
-            emit(world.tick_record())
+    def run(self, on_tick: OnTick | None) -> dict[str, Any]:
+        world, outputs = self.world, self.outputs
+        if outputs.wanted:
+            head = world.episode_record(self.chosen.name)
+            options = self.chosen.strategy.agent_options()
+            if options:
+                head["agent_options"] = options
+            outputs.emit(head)
+            outputs.emit(world.tick_record())
         if on_tick is not None:
             on_tick(world)
-    result: dict[str, Any] = {
-        "domain": world.name,
-        "agent": chosen.name,
-        "p": world.config.p,
-        "seed": world.seed,
-        "ticks": world.tick,
-        **world.measures(),
-    }
-    if outputs:
-        emit({"type": "measures", **result})
-    if timed:
-        result["decision_seconds"] = deciding
-        result["decision_count"] = decided
-    if records is not None:
-        result["records"] = records
-    if kept is not None:
-        result["decisions"] = kept
-    return result
+        while not world.done:
+            world.play_tick(self._turn)
+            if outputs.wanted:
+                outputs.emit(world.tick_record())
+            if on_tick is not None:
+                on_tick(world)
+        return self._result()
+
+    def _turn(self, i: int) -> None:
+        """Agent ``i``'s turn: one decision, executed; a new goal from the user followed."""
+        world = self.world
+        decision = self._decide(i, world.tick + 1)
+        self.outputs.decision(decision, self.domain.format_task)
+        if decision.status == ACTED:
+            world.act(i, decision.action[0])  # type: ignore[index]
+        elif decision.status == ABANDONED:
+            world.abandon(i, stopped=_stops(decision))
+        else:  # idle or failed: nothing left to pursue
+            world.abandon(i)
+        goal = world.state.goals[i]
+        if goal != self.assigned[i]:
+            self.assigned[i] = goal
+            self.agents[i].assign(reach_tasks(i, goal))
+
+    def _decide(self, i: int, tick: int) -> Decision:
+        record = self.outputs.reads_decisions
+        if not self.timed:
+            return self.agents[i].decide(self.world.state, tick, record=record)
+        started = time.perf_counter()
+        decision = self.agents[i].decide(self.world.state, tick, record=record)
+        self.deciding += time.perf_counter() - started
+        self.decided += 1
+        return decision
+
+    def _result(self) -> dict[str, Any]:
+        world, outputs = self.world, self.outputs
+        result: dict[str, Any] = {
+            "domain": world.name,
+            "agent": self.chosen.name,
+            "p": world.config.p,
+            "seed": world.seed,
+            "ticks": world.tick,
+            **world.measures(),
+        }
+        if outputs.wanted:
+            outputs.emit({"type": "measures", **result})
+        if self.timed:
+            result["decision_seconds"] = self.deciding
+            result["decision_count"] = self.decided
+        if outputs.records is not None:
+            result["records"] = outputs.records
+        if outputs.decisions is not None:
+            result["decisions"] = outputs.decisions
+        return result
 
 
 def _stops(decision: Decision) -> bool:
@@ -236,52 +296,25 @@ def _stops(decision: Decision) -> bool:
     return bool(decision.events) and decision.events[-1].stop
 
 
+def play(world: GridWorld, agent: PolicyLike = "adaptive", *, on_tick: OnTick | None = None,
+         **options: Any) -> dict[str, Any]:
+    """Play ``world``, already reset or set up, to the end of its episode with R-HTN agents.
+
+    ``Episode.on(world, agent, **options).run(on_tick)``: ``options`` are
+    :class:`Episode`'s ``lookahead``, ``patience``, ``trace``, ``record``, ``decisions``
+    and ``timed``, and the result is :meth:`Episode.run`'s.
+    """
+    return Episode.on(world, agent, **options).run(on_tick)
+
+
 def run_episode(
-    world: str,
-    agent: PolicyLike = "adaptive",
-    p: float = 0.0,
-    seed: int = 0,
-    *,
-    lookahead: int = 1,
-    patience: int | None = None,
-    gap: int | None = None,
-    trace: str | Path | TraceWriter | None = None,
-    record: bool = False,
-    decisions: bool = False,
-    timed: bool = False,
-    **config: Any,
+    world: str, agent: PolicyLike = "adaptive", p: float = 0.0, seed: int = 0, **options: Any
 ) -> dict[str, Any]:
-    """Play one episode of ``world`` and return its measures.
+    """Play one episode of ``world`` and return its measures: ``Episode(...).run()``.
 
-    Args:
-        world: ``"oreschu"`` or ``"monster"``.
-        agent: a variant's name (``"compliant"``, ``"nonadaptive"``, ``"adaptive"``,
-            ``"adaptive-plan"``, ``"adaptive-wait"``; see :mod:`rhtn.worlds.variants`) or
-            a Policy object.
-        p: the probability that each hazard respawns at each tick.
-        seed: the episode's seed (a non-negative integer); the same world, settings and
-            seed give the same map for every agent.
-        lookahead: how many actions ahead the agents check for projected
-            D-discrepancies (1: the paper's agents).
-        patience: ``adaptive-wait``'s bound, the most ticks it waits per goal (default
-            :data:`rhtn.worlds.patience.DEFAULT_PATIENCE`).
-        gap: the least number of free cells between two hazards, in either world (it
-            sets ``zone_gap`` or ``monster_gap``; 0 lets hazards touch).
-        trace: a path or a :class:`~rhtn.rebel.trace.TraceWriter` to write the JSON Lines
-            trace to (``docs/trace-format.md``).
-        record: also return the trace records as a list under ``"records"``.
-        decisions: also return every :class:`~rhtn.rebel.decision.Decision` under
-            ``"decisions"``.
-        timed: also return ``"decision_seconds"``, the wall-clock seconds spent in the
-            agents' decisions, and ``"decision_count"``, how many there were (not a
-            measure: it varies from run to run).
-        **config: settings of the world's configuration (``energy=50``, ``zones=5``);
-            an unknown one raises :class:`~rhtn.errors.ConfigError` naming the valid ones.
-
-    Returns:
-        ``{"domain", "agent", "p", "seed", "ticks", "goals", "discrepancies"}`` plus
-        ``"penalty"`` (O-RESCHU) or ``"gold"`` and ``"deaths"`` (MONSTER): the object
-        ``rhtn run --json`` prints and the trace's last line holds.
+    The arguments are :class:`Episode`'s (``lookahead``, ``patience``, ``gap``, ``trace``,
+    ``record``, ``decisions``, ``timed`` and the world's settings), the result is
+    :meth:`Episode.run`'s.
 
     >>> result = run_episode("oreschu", agent="adaptive", p=0.2, seed=7)
     >>> sorted(result)
@@ -289,8 +322,4 @@ def run_episode(
     >>> result["discrepancies"]
     0
     """
-    episode = Episode(
-        world, agent, p, seed, lookahead=lookahead, patience=patience, gap=gap, trace=trace,
-        record=record, decisions=decisions, timed=timed, **config,
-    )
-    return episode.run()
+    return Episode(world, agent, p, seed, **options).run()

@@ -19,7 +19,7 @@ current planning state, ``world.measures()`` the measures so far, and
 
 from __future__ import annotations
 
-from collections.abc import Collection, Sequence
+from collections.abc import Callable, Collection, Sequence
 from typing import Any, ClassVar
 
 from rhtn.errors import ConfigError
@@ -228,23 +228,30 @@ class GridWorld:
         """The ids of the agents still acting, in the order they decide."""
         return [i for i, s in enumerate(self.status) if s == ACTIVE]
 
-    def step(self, moves: Sequence[str]) -> bool:
-        """One whole tick: each active agent's move in id order, then :meth:`end_tick`.
+    def play_tick(self, turn: Callable[[int], None]) -> bool:
+        """One whole tick: ``turn(agent)`` for each active agent in id order, then :meth:`end_tick`.
 
-        ``moves[i]`` is agent ``i``'s move (inactive agents' moves are ignored). Returns
-        :attr:`done`.
+        Each turn sees the state the ones before it left, and the tick ends early once
+        the episode is over (MONSTER's NPC died). rhtn's one tick loop: :meth:`step`,
+        :class:`~rhtn.worlds.episode.Episode` and the environments' driver all play their
+        ticks through it. Returns :attr:`done`.
         """
+        for agent in range(len(self.status)):
+            if self.done:
+                break
+            if self.status[agent] == ACTIVE:
+                turn(agent)
+        return self.end_tick()
+
+    def step(self, moves: Sequence[str]) -> bool:
+        """One whole tick of moves: ``moves[i]`` is agent ``i``'s (an inactive agent's is
+        ignored); see :meth:`play_tick`. Returns :attr:`done`."""
         if len(moves) != len(self.status):
             raise ConfigError(
                 f"{self.name}: step needs one move for each of the {len(self.status)} "
                 f"agents, got {len(moves)}"
             )
-        for agent, move in enumerate(moves):
-            if self.done:
-                break
-            if self.status[agent] == ACTIVE:
-                self.act(agent, move)
-        return self.end_tick()
+        return self.play_tick(lambda agent: self.act(agent, moves[agent]))
 
     def end_tick(self) -> bool:
         """Close the tick: hazards respawn (each with probability p), the count advances.
