@@ -78,3 +78,11 @@ def test_pruning_switches_change_the_work_not_the_plan(switch: str):
     # Checking a precondition earlier only drops bindings under which the action would
     # fail anyway: depth-first search finds the same first plan.
     assert plan_of(load(*COURIER, **{switch: False})) == plan_of(load(*COURIER))
+
+
+@pytest.mark.parametrize("switch", ["static_predicates", "index_static"])
+def test_storage_switches_change_the_work_not_the_plan(switch: str):
+    problem = load(*COURIER, **{switch: False})
+    assert plan_of(problem) == plan_of(load(*COURIER))
+    if switch == "static_predicates":
+        assert "road" in problem.layout.table

@@ -110,6 +110,8 @@ def compile_problem(
     dejavu: bool = True,
     first_action: bool = True,
     static_subtasks: bool = True,
+    static_predicates: bool = True,
+    index_static: bool = True,
 ) -> Compiled:
     """Compile ``domain_model`` and ``problem`` into closures (see the module docstring).
 
@@ -117,9 +119,13 @@ def compile_problem(
     revisit pruning off; ``first_action=False`` stops matching a method's first
     primitive subtask's precondition with the method's own (then it only binds that
     subtask's free parameters); ``static_subtasks=False`` stops checking the static part
-    of later primitive subtasks' preconditions when the method is expanded.
+    of later primitive subtasks' preconditions when the method is expanded;
+    ``static_predicates=False`` keeps every predicate in the state, as if every one were
+    dynamic; ``index_static=False`` scans a static predicate's facts instead of looking
+    up an index on the bound arguments.
     """
-    return _Compiler(domain_model, problem, first_action, static_subtasks).run(dejavu)
+    compiler = _Compiler(domain_model, problem, first_action, static_subtasks)
+    return compiler.run(dejavu, static_predicates, index_static)
 
 
 class _Compiler:
@@ -136,7 +142,7 @@ class _Compiler:
 
     # -- layout -------------------------------------------------------------------------
 
-    def run(self, dejavu: bool) -> Compiled:
+    def run(self, dejavu: bool, static_predicates: bool, index_static: bool) -> Compiled:
         dm, pm = self.dm, self.pm
         objects = tuple(pm.objects)
         object_id = {name: i for i, name in enumerate(objects)}
@@ -148,6 +154,8 @@ class _Compiler:
         for t in dm.types:
             of_type.setdefault(t, [])
         changed = {lit.atom.predicate for a in dm.actions.values() for lit in a.effects}
+        if not static_predicates:
+            changed = set(dm.predicates)
         table = {p: i for i, p in enumerate(p for p in dm.predicates if p in changed)}
         facts: dict[str, set[tuple[int, ...]]] = {p: set() for p in dm.predicates}
         for atom in pm.init:
@@ -160,6 +168,7 @@ class _Compiler:
             of_type={t: tuple(ids) for t, ids in of_type.items()},
             predicate_types={},
             _indexes={},
+            indexed=index_static,
         )
         layout.predicate_types = {
             p.name: tuple(frozenset(layout.objects_of(q.types)) for q in p.parameters)

@@ -54,6 +54,8 @@ class Layout:
             declaration order.
         predicate_types: predicate -> for each argument position, the set of object ids
             its declared type admits (to know when a binding needs a type check).
+        indexed: whether static atoms are enumerated through an index on their bound
+            arguments (True) or by scanning their facts (False, to measure the index).
     """
 
     table: dict[str, int]
@@ -62,6 +64,7 @@ class Layout:
     of_type: dict[str, tuple[int, ...]]
     predicate_types: dict[str, tuple[frozenset[int], ...]]
     _indexes: dict[tuple[str, tuple[int, ...]], dict[tuple[int, ...], list[tuple[int, ...]]]]
+    indexed: bool = True
 
     def objects_of(self, types: Sequence[str]) -> tuple[int, ...]:
         """The ids of the objects of any of ``types`` (an either-type), without repeats."""
@@ -358,6 +361,23 @@ def _atom_step(
         return all(fact[pos] in allowed for pos, allowed in checks)
 
     plain = not same and not checks
+    if atom.predicate in layout.static and not layout.indexed:
+        facts = sorted(layout.static[atom.predicate])
+        pairs = list(zip(bound_pos, key_parts, strict=True))
+
+        def scan(state: Any, env: Env) -> list[Env]:
+            want = [(pos, env[x] if s else x) for pos, (s, x) in pairs]
+            out = []
+            for f in facts:
+                for pos, value in want:
+                    if f[pos] != value:
+                        break
+                else:
+                    if accept(f):
+                        out.append(env + ((new_get(f),) if single else new_get(f)))
+            return out
+
+        return scan
     if atom.predicate in layout.static:
         index = layout.static_index(atom.predicate, tuple(bound_pos))
         groups: dict[tuple[int, ...], list[tuple[int, ...]]] = {}
