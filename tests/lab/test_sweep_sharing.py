@@ -44,7 +44,7 @@ def _rows(out):
 
 def test_three_sweeps_started_at_once_create_one_file_and_split_the_work(tmp_path):
     go = tmp_path / "go"
-    workers = [_start(tmp_path / "out", 24, 0.05, go) for _ in range(3)]
+    workers = [_start(tmp_path / "out", 24, 0.1, go) for _ in range(3)]
     deadline = time.monotonic() + 60
     while len(list(tmp_path.glob("ready-*"))) < 3:  # all three imported, at the start line
         assert time.monotonic() < deadline, "the sweeps never got ready"

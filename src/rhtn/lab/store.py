@@ -258,6 +258,9 @@ class ResultsStore:
         """
         refuse = f"{path} is not an rhtn results file"
         try:
+            # One read transaction: a sweep creating the file meanwhile is seen either
+            # not at all or whole, never as tables without their application_id.
+            db.execute("BEGIN")
             app_id = db.execute("PRAGMA application_id").fetchone()[0]
             version = db.execute("PRAGMA user_version").fetchone()[0]
             tables = {
@@ -268,6 +271,9 @@ class ResultsStore:
             }
         except sqlite3.DatabaseError as err:
             raise ResultsFileError(f"{refuse} ({err}); it was left untouched") from None
+        finally:
+            if db.in_transaction:
+                db.execute("ROLLBACK")
         if app_id == 0 and not tables:
             if not create:
                 raise ResultsFileError(f"{path} is an empty database with no results")
