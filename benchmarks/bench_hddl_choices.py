@@ -23,6 +23,7 @@ from rhtn.htn.planner import find_plan
 VARIANTS: dict[str, dict[str, bool]] = {
     "all on": {},
     "no dejavu": {"dejavu": False},
+    "no memo": {"memo": False},
     "no first-action match": {"first_action": False},
     "no static subtask checks": {"static_subtasks": False},
     "no static predicates": {"static_predicates": False},

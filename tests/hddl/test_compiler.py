@@ -43,7 +43,9 @@ def test_facts_names_every_fact_of_a_state():
 
 def test_recursive_tasks_are_marked_for_revisit_pruning():
     assert load(*COURIER).domain.revisit_tasks == {"goto"}
+    assert load(*COURIER).domain.remember_visits
     assert load(*COURIER, dejavu=False).domain.revisit_tasks == frozenset()
+    assert not load(*COURIER, memo=False).domain.remember_visits
 
 
 def test_without_dejavu_the_walk_back_and_forth_never_ends():
@@ -73,7 +75,7 @@ def test_a_file_that_cannot_be_read_is_an_hddl_error(tmp_path):
         load(tmp_path / "missing.hddl", COURIER[1])
 
 
-@pytest.mark.parametrize("switch", ["first_action", "static_subtasks"])
+@pytest.mark.parametrize("switch", ["first_action", "static_subtasks", "memo"])
 def test_pruning_switches_change_the_work_not_the_plan(switch: str):
     # Checking a precondition earlier only drops bindings under which the action would
     # fail anyway: depth-first search finds the same first plan.

@@ -315,3 +315,52 @@ def test_seek_first_action_backtracks_past_an_action_accept_refuses():
     assert found is not None and found.action == ("jump",) and found.projected == 2
     assert asked == [(("up",), 1, [("up",)]), (("jump",), 2, [])]
     assert seek_first_action(d, 0, to_cells([("reach", 2)]), accept=lambda *a: False) is None
+
+
+# -- revisit pruning ------------------------------------------------------------------
+
+
+def collecting_domain(calls: list[frozenset[int]], remember: bool) -> rhtn.Domain:
+    """``collect`` puts 1 and 2 in any order (or stops); ``finish`` never applies.
+
+    Both orders end in the state {1, 2} before the same ``finish`` cell.
+    """
+    d = rhtn.Domain("collect")
+    d.add_action(lambda s, x: s | {x}, name="put")
+    d.add_method("collect", lambda s: [], name="done")
+
+    def more(state: frozenset[int]):
+        for x in (1, 2):
+            if x not in state:
+                yield [("put", x), ("collect",)]
+
+    d.add_method("collect", more, name="more")
+    d.add_method("finish", lambda s: calls.append(s), name="never")
+    d.revisit_tasks = frozenset({"collect", "finish"})
+    d.remember_visits = remember
+    return d
+
+
+def test_without_remembering_every_order_reaches_the_same_dead_end_again():
+    calls: list[frozenset[int]] = []
+    assert rhtn.find_plan(collecting_domain(calls, False), frozenset(),
+                          [("collect",), ("finish",)]) is None
+    assert calls == [frozenset(), {1}, {1, 2}, {2}, {1, 2}]
+
+
+def test_remembered_visits_skip_a_cell_already_searched_in_an_equal_state():
+    calls: list[frozenset[int]] = []
+    assert rhtn.find_plan(collecting_domain(calls, True), frozenset(),
+                          [("collect",), ("finish",)]) is None
+    assert calls == [frozenset(), {1}, {1, 2}, {2}]
+
+
+def test_a_task_met_again_on_its_own_branch_in_an_equal_state_is_pruned():
+    # ``loop`` may wait (changing nothing) and try again: without pruning, for ever.
+    d = rhtn.Domain("loop")
+    d.add_action(lambda s: s, name="wait")
+    d.add_action(lambda s: None, name="never")
+    d.add_method("loop", lambda s: [("wait",), ("loop",)], name="again")
+    d.add_method("loop", lambda s: [("never",)], name="give_up")
+    d.revisit_tasks = frozenset({"loop"})
+    assert rhtn.find_plan(d, 0, [("loop",)]) is None

@@ -25,7 +25,9 @@ and the online :class:`rhtn.Agent` like any domain written in Python:
   the goal holds, so the planner backtracks until it does.
 - Recursive compound tasks are marked for the planner's revisit pruning ("dejavu",
   :attr:`rhtn.Domain.revisit_tasks`): a task met again on its own branch in the same
-  state is not decomposed again.
+  state is not decomposed again; and (``remember_visits``) neither is one met again
+  anywhere with the same rest of the task list in an equal state: symmetric bindings
+  (walking couples in another order, say) then cost one search, not one each.
 """
 
 from __future__ import annotations
@@ -112,6 +114,7 @@ def compile_problem(
     static_subtasks: bool = True,
     static_predicates: bool = True,
     index_static: bool = True,
+    memo: bool = True,
 ) -> Compiled:
     """Compile ``domain_model`` and ``problem`` into closures (see the module docstring).
 
@@ -122,10 +125,13 @@ def compile_problem(
     of later primitive subtasks' preconditions when the method is expanded;
     ``static_predicates=False`` keeps every predicate in the state, as if every one were
     dynamic; ``index_static=False`` scans a static predicate's facts instead of looking
-    up an index on the bound arguments.
+    up an index on the bound arguments; ``memo=False`` stops remembering, across
+    branches, where a recursive task was met (see :attr:`rhtn.Domain.remember_visits`).
     """
     compiler = _Compiler(domain_model, problem, first_action, static_subtasks)
-    return compiler.run(dejavu, static_predicates, index_static)
+    compiled = compiler.run(dejavu, static_predicates, index_static)
+    compiled.domain.remember_visits = memo and bool(compiled.revisit_tasks)
+    return compiled
 
 
 class _Compiler:

@@ -71,6 +71,9 @@ class Domain:
         # Recursive tasks the planner does not decompose again on their own branch in an
         # equal state (see rhtn.htn.planner.find_plan); empty: no such pruning.
         self.revisit_tasks: frozenset[str] = frozenset()
+        # Also prune such a task where the search already met the same task-list cell in
+        # an equal state, on any branch (see find_plan).
+        self.remember_visits: bool = False
 
     def copy(self) -> Domain:
         """A copy to extend on its own: the same action, method and repair functions, the

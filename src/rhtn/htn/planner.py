@@ -130,7 +130,10 @@ def find_plan(
     the order it yields them, before the task's next method. A compound task named in
     ``domain.revisit_tasks`` is not decomposed when the same task (same arguments) is
     already being decomposed in an equal state higher on the same branch: that branch
-    loops without progress (HyperTensioN's "dejavu"; states must be hashable). Raises
+    loops without progress (HyperTensioN's "dejavu"; states must be hashable). With
+    ``domain.remember_visits`` such a task is also not decomposed where the search has
+    already decomposed the very same task-list cell in an equal state (on any branch):
+    that subsearch is exhausted, or still open above. Raises
     :class:`~rhtn.errors.BudgetExceeded` when ``max_expansions`` (task expansions) or
     ``time_limit`` (seconds) runs out, and :class:`~rhtn.errors.DomainError` on a
     malformed domain.
@@ -220,6 +223,8 @@ def _search(
     methods = domain.methods
     # Recursive tasks not to decompose again on their own branch in the same state.
     revisit = domain.revisit_tasks
+    visited: set[tuple[int, Any]] | None = set() if domain.remember_visits else None
+    kept: list[Any] = []
     state_type = type(state)
     max_expansions = check_max_expansions(max_expansions)
     time_limit = check_time_limit(time_limit)
@@ -294,6 +299,16 @@ def _search(
                 # dejavu).
                 mark = parent[4] if parent is not None and parent[3] == serial else None
                 if name in revisit:
+                    if visited is not None:
+                        # The same cell (this task, its parent, the rest of the list) in an
+                        # equal state was decomposed before: that search is done (it failed)
+                        # or still open above this point, so it need not run again.
+                        seen_key = (id(cells), state)
+                        if seen_key in visited:
+                            index = len(task_methods)
+                        else:
+                            visited.add(seen_key)
+                            kept.append(cells)  # keeps id(cells) from being reused
                     key = hash(state)
                     seen = mark
                     while seen is not None:
