@@ -19,6 +19,7 @@ SUBCOMMANDS: tuple[tuple[str, str], ...] = (
     ("explain", "rhtn.cli.explain"),
     ("sweep", "rhtn.cli.sweep"),
     ("reproduce", "rhtn.cli.reproduce"),
+    ("ablate", "rhtn.cli.ablate"),
     ("plot", "rhtn.cli.plot"),
     ("report", "rhtn.cli.report"),
     ("render", "rhtn.cli.render"),

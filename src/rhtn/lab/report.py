@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from rhtn.lab.ablation import misses_section
 from rhtn.lab.cells import load_cells
 from rhtn.lab.claims import CLAIMS, FAILS, HOLDS, UNTESTED, Verdict, check_claims
 from rhtn.lab.figures import FIGURES_DIR, figure_name, plot_figures
@@ -286,6 +287,8 @@ def write_report(directory: str | Path, replicates: int | None = None) -> Report
         "means within a factor 1.25 of 0.5 or 1.",
         "",
         *_claims_table(verdicts, tallies),
+        "",
+        *misses_section(directory, tallies, configs),
         "",
         "## Figures",
         "",
