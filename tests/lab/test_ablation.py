@@ -45,7 +45,7 @@ def test_an_ablation_on_a_tiny_grid_counts_k_of_r_by_hand_and_resumes(
     monkeypatch.setattr(ablation, "paper_world_grid", tiny)
     out = tmp_path / "abl"
     run_ablation(out, replicates=2, grid=tiny, backend="serial")
-    report, table, figure, _results = write_ablation(out, 2)
+    report, table, figure, _results = write_ablation(out, 2, grid=tiny)
     assert report.exists() and figure.stat().st_size > 0
     rows = {row["arm"]: row for row in csv.DictReader(table.open())}
     assert set(rows) == {arm.name for arm in ablation_arms()}
@@ -76,6 +76,13 @@ def test_an_ablation_on_a_tiny_grid_counts_k_of_r_by_hand_and_resumes(
     printed = capsys.readouterr().out
     assert printed.count(": 0 run now, 12 already stored") + printed.count(
         ": 0 run now, 24 already stored") == 2 * len(ablation_arms())
+    # A stopped arm is listed as not run, the others are still written.
+    import shutil
+
+    shutil.rmtree(out / "repair_stay-true" / "replicates")
+    report, table, _, results = write_ablation(out, 2, grid=tiny)
+    assert "repair_stay=true" not in {r.arm.name for r in results}
+    assert "**Not run yet**" in report.read_text() and "`repair_stay=true`" in report.read_text()
 
 
 def test_the_cli_runs_one_world_and_refuses_bad_replicates(tmp_path, capsys, monkeypatch):

@@ -92,7 +92,13 @@ def main(args: argparse.Namespace) -> int:
     )
     command = f"rhtn ablate --world {','.join(worlds)} --replicates {replicates}"
     report, table, figure, results = write_ablation(args.out, replicates, worlds, command)
+    done_arms = {r.arm.name for r in results}
     print(f"{report}\n{table}\n{figure}")
     for result in results:
         print(f"{result.arm.name}: {result.reproduced} of {result.tested} claims reproduced")
+    from rhtn.lab.ablation import ablation_arms
+
+    for arm in ablation_arms(worlds):
+        if arm.name not in done_arms:
+            print(f"{arm.name}: not run")
     return 0

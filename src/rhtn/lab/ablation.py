@@ -162,11 +162,25 @@ class ArmResult:
         return len(self.tallies)
 
 
-def arm_result(out: str | Path, arm: Arm, replicates: int) -> ArmResult:
-    """Read one arm's replicates back from ``out/<arm>``."""
-    from rhtn.lab.store import ResultsStore
+def arm_result(
+    out: str | Path, arm: Arm, replicates: int, expected: int | None = None
+) -> ArmResult:
+    """Read one arm's replicates back from ``out/<arm>``.
+
+    Raises:
+        ResultsFileError: a replicate is missing, or holds fewer than ``expected``
+            episodes (a sweep that was stopped).
+    """
+    from rhtn.lab.store import ResultsFileError, ResultsStore
 
     directory = Path(out) / arm.folder
+    for r in range(replicates):
+        with ResultsStore.open(replicate_dir(directory, r)) as store:
+            held = store.count()
+        if expected is not None and held < expected:
+            raise ResultsFileError(
+                f"{replicate_dir(directory, r)} holds {held} of {expected} episodes"
+            )
     claims = [c for c in CLAIMS if c.world in arm.worlds]
     tallies = {t.claim.ident: t for t in tally(replicate_verdicts(directory, replicates, claims))}
     sums: dict[tuple[str, str, str], list[float]] = {}
@@ -276,10 +290,29 @@ def _changes(result: ArmResult, baseline: ArmResult) -> str:
 def write_ablation(
     out: str | Path, replicates: int, worlds: Sequence[str] = PAPER_WORLDS,
     command: str = "rhtn ablate",
+    grid: Callable[[tuple[str, ...], int], Grid] | None = None,
 ) -> tuple[Path, Path, Path, list[ArmResult]]:
-    """Write ``ABLATION.md``, ``ablation.csv`` and ``ablation.png`` from the arms in ``out``."""
+    """Write ``ABLATION.md``, ``ablation.csv`` and ``ablation.png`` from the arms in ``out``.
+
+    ``grid`` is the arms' grid, as for :func:`run_ablation`; an arm whose replicates do
+    not all hold its whole grid is listed as not run yet.
+    """
+    from rhtn.lab.store import ResultsFileError
+
     out = Path(out)
-    results = [arm_result(out, arm, replicates) for arm in ablation_arms(worlds)]
+    results = []
+    missing = []
+    make_grid = grid or paper_world_grid
+    for arm in ablation_arms(worlds):
+        try:
+            results.append(arm_result(out, arm, replicates, len(make_grid(arm.worlds, 0))))
+        except ResultsFileError:
+            missing.append(arm.name)  # not run (yet): a killed ablation resumes
+    if not results or results[0].arm.name != DEFAULTS:
+        raise ResultsFileError(
+            f"{out} holds no complete {DEFAULTS} arm of {replicates} replicates: run "
+            f"rhtn ablate --out {out} first"
+        )
     table = write_csv(results, out / CSV_FILE)
     figure = plot_heat_map(results, out / FIGURE_FILE)
     baseline = results[0]
@@ -294,6 +327,11 @@ def write_ablation(
         "world where it applies, except `spec-v1` (SPEC v1's values together). Nothing "
         f"was tuned. The numbers are in `{CSV_FILE}`; the heat map is `{FIGURE_FILE}`.",
         "",
+        *(
+            [f"**Not run yet** (the ablation was stopped; rerun it to complete): "
+             f"{', '.join(f'`{m}`' for m in missing)}.", ""]
+            if missing else []
+        ),
         f"![claims per reading]({FIGURE_FILE})",
         "",
         "## Claims reproduced per arm",
