@@ -89,3 +89,28 @@ def test_a_missing_or_replaced_figure_is_drawn_again(tmp_path, monkeypatch):
     assert len(drawn) == 9  # an unreadable record: all drawn again
     plot_figures(_cells(), tmp_path, redraw=True)
     assert len(drawn) == 16
+
+
+def test_each_of_rhtns_variants_is_drawn_in_its_own_colour_and_marker():
+    from rhtn.worlds.variants import BUILTIN_VARIANTS
+
+    drawings = [v.drawing for v in BUILTIN_VARIANTS]
+    assert all(d.colour for d in drawings)
+    assert len({d.colour for d in drawings}) == len({d.marker for d in drawings}) == len(drawings)
+
+
+def test_a_variants_drawing_is_read_from_its_registry_entry(tmp_path, monkeypatch):
+    import dataclasses
+
+    from rhtn.worlds import variants
+
+    plot_figures(_cells(), tmp_path)
+    drawn = _drawing(monkeypatch)
+    adaptive = variants.VARIANTS["adaptive"]
+    recoloured = dataclasses.replace(
+        adaptive, drawing=dataclasses.replace(adaptive.drawing, colour="#000000")
+    )
+    entries = {**variants.VARIANTS, "adaptive": recoloured}
+    monkeypatch.setattr(variants, "VARIANTS", entries)
+    plot_figures(_cells(), tmp_path)
+    assert len(drawn) == 7  # adaptive is in every figure: every one is drawn again

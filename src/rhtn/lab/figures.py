@@ -15,16 +15,20 @@ nothing, and does not even import matplotlib.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rhtn.lab.grid import PAPER_AGENTS
 from rhtn.lab.measures import measure_label, measures_of, world_title
 from rhtn.lab.stats import Cell
+
+if TYPE_CHECKING:
+    from rhtn.worlds.variants import Drawing
 
 #: Width and height of every figure in inches, and its resolution: 800 x 560 pixels.
 FIGURE_INCHES = (8.0, 5.6)
@@ -35,22 +39,6 @@ FIGURES_DIR = "figures"
 DRAWN_FILE = ".drawn.json"
 #: Raised whenever the drawing code changes what a figure looks like, to redraw them all.
 STYLE_VERSION = 1
-
-# Fixed colours, so an agent looks the same in every figure.
-_COLOURS = {
-    "compliant": "#d62728",
-    "nonadaptive": "#7f7f7f",
-    "adaptive": "#2ca02c",
-    "adaptive-plan": "#1f77b4",
-    "adaptive-wait": "#9467bd",
-}
-_MARKERS = {"compliant": "o", "nonadaptive": "s", "adaptive": "^", "adaptive-plan": "D",
-            "adaptive-wait": "v"}
-# Nonadaptive and Adaptive often share a line at 0 (discrepancies, deaths): Nonadaptive
-# is drawn dashed and on top, so both stay visible.
-_STYLES = {"nonadaptive": "--"}
-_ON_TOP = {"nonadaptive": 3}
-
 
 def figure_name(world: str, measure: str) -> str:
     """The file name of the figure of ``measure`` in ``world``, e.g. ``oreschu_goals.png``."""
@@ -63,6 +51,15 @@ def _what_respawns(world: str) -> str:
 
     info = WORLDS.get(world)
     return "obstacles" if info is None else f"{info.hazard_kind}s"
+
+
+def _drawing(agent: str) -> Drawing:
+    """How ``agent``'s line is drawn: its variant's drawing (the default for an unknown name)."""
+    from rhtn.worlds.variants import VARIANTS
+    from rhtn.worlds.variants import Drawing as Default
+
+    variant = VARIANTS.get(agent)
+    return Default() if variant is None else variant.drawing
 
 
 def _agent_order(agents: set[str]) -> list[str]:
@@ -139,7 +136,9 @@ def _figure_key(
 ) -> str:
     """A sha256 of everything the figure of ``series`` shows and how it is drawn."""
     content = {
-        "style": [STYLE_VERSION, FIGURE_INCHES, FIGURE_DPI, _COLOURS, _MARKERS, _STYLES],
+        "style": [STYLE_VERSION, FIGURE_INCHES, FIGURE_DPI,
+                  {agent: dataclasses.astuple(_drawing(agent))
+                   for agent in sorted({c.agent for c in series})}],
         "matplotlib": matplotlib,
         "title": [world_title(world), measure_label(world, measure), subtitle,
                   _what_respawns(world)],
@@ -167,13 +166,14 @@ def _draw(world: str, measure: str, subtitle: str, series: Sequence[Cell], path:
         points = sorted((float(c.p), c.summary) for c in series if c.agent == agent)
         xs = [x for x, _ in points]
         means = [s.mean for _, s in points]
-        colour = _COLOURS.get(agent)
+        drawing = _drawing(agent)
+        colour = drawing.colour
         axes.plot(
             xs,
             means,
-            marker=_MARKERS.get(agent, "o"),
-            linestyle=_STYLES.get(agent, "-"),
-            zorder=_ON_TOP.get(agent, 2),
+            marker=drawing.marker,
+            linestyle=drawing.linestyle,
+            zorder=drawing.zorder,
             color=colour,
             label=agent.capitalize(),
         )

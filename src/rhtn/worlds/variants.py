@@ -34,6 +34,24 @@ from rhtn.worlds.strategies import GreedyRepair, PlanRepair, RepairStrategy, Str
 
 
 @dataclass(frozen=True, slots=True)
+class Drawing:
+    """How figures draw a variant's line, so it looks the same in every figure.
+
+    Attributes:
+        colour: a matplotlib colour (``"#2ca02c"``); None takes the next colour of
+            matplotlib's cycle, which differs from figure to figure.
+        marker: a matplotlib marker (``"^"``).
+        linestyle: a matplotlib line style (``"-"``, ``"--"``).
+        zorder: the line's layer: higher is drawn on top.
+    """
+
+    colour: str | None = None
+    marker: str = "o"
+    linestyle: str = "-"
+    zorder: int = 2
+
+
+@dataclass(frozen=True, slots=True)
 class Variant:
     """An agent variant: its name, its policy and its repair strategy.
 
@@ -43,6 +61,7 @@ class Variant:
         repair: the repair strategy its world's domain uses.
         paper: True for the paper's three variants.
         summary: one line on what it does, for listings.
+        drawing: how figures draw its line (default: matplotlib's next colour, circles).
     """
 
     name: str
@@ -50,6 +69,7 @@ class Variant:
     repair: RepairStrategy = field(default_factory=GreedyRepair)
     paper: bool = False
     summary: str = ""
+    drawing: Drawing = Drawing()
 
     @property
     def careful(self) -> bool:
@@ -80,12 +100,23 @@ def _first_line(policy: type[Policy]) -> str:
     return (policy.__doc__ or "").strip().splitlines()[0]
 
 
+# Nonadaptive and Adaptive often share a line at 0 (discrepancies, deaths): Nonadaptive
+# is drawn dashed and on top, so both stay visible.
+_PAPER_DRAWINGS: dict[str, Drawing] = {
+    "compliant": Drawing("#d62728", "o"),
+    "nonadaptive": Drawing("#7f7f7f", "s", linestyle="--", zorder=3),
+    "adaptive": Drawing("#2ca02c", "^"),
+}
+
 BUILTIN_VARIANTS: tuple[Variant, ...] = (
-    *(Variant(p.name, p, paper=True, summary=_first_line(p)) for p in PAPER_POLICIES),
+    *(Variant(p.name, p, paper=True, summary=_first_line(p), drawing=_PAPER_DRAWINGS[p.name])
+      for p in PAPER_POLICIES),
     Variant("adaptive-plan", Adaptive, PlanRepair(),
-            summary="repairs with the first step of a shortest safe path"),
+            summary="repairs with the first step of a shortest safe path",
+            drawing=Drawing("#1f77b4", "D")),
     Variant("adaptive-wait", Adaptive, WaitRepair(),
-            summary="adaptive-plan that waits beside a covered goal, for at most patience ticks"),
+            summary="adaptive-plan that waits beside a covered goal, for at most patience ticks",
+            drawing=Drawing("#9467bd", "v")),
 )
 """rhtn's own variants, in the order tables and figures list them."""
 

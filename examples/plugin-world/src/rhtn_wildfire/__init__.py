@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from rhtn.rebel.policies import Adaptive
 from rhtn.worlds.registry import GOAL, HAZARDS, OTHERS, OWN, Measure, WorldInfo
-from rhtn.worlds.variants import Variant
+from rhtn.worlds.variants import Drawing, Variant
 from rhtn_wildfire.hold import HoldRepair
 from rhtn_wildfire.world import Wildfire, WildfireConfig, wildfire_domain
 
@@ -34,6 +34,7 @@ HOLD = Variant(
     policy=Adaptive,
     repair=HoldRepair(),
     summary="adaptive that holds its position while the fire blocks its step",
+    drawing=Drawing("#ff7f0e", "P"),
 )
 """An Adaptive variant whose repair holds position instead of stepping around."""
 
