@@ -94,7 +94,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--world",
         default="all",
-        help=f"{', '.join(WORLDS)}, a comma-separated list, or all (default)",
+        help=f"{', '.join(WORLDS)}, a comma-separated list, or all (default); or hddl "
+        f"alone, an HDDL problem with directives and events: --set domain=FILE --set "
+        f"problem=FILE [--set directives=FILE] [--set events=FILE] [--set max_ticks=N], "
+        f"p being the probability of the events file's (each-tick P (pred ...)) events "
+        f"that make a fact true (docs/hddl-sweep.md)",
     )
     parser.add_argument(
         "--agents",
@@ -139,8 +143,11 @@ def describe(result: object) -> str:
 def main(args: argparse.Namespace) -> int:
     """Run the sweep; returns 0."""
     from rhtn.lab.grid import Grid, parse_agents, parse_probabilities, parse_worlds
+    from rhtn.lab.hddl_world import HDDL_WORLD
     from rhtn.lab.sweep import run_sweep
 
+    if HDDL_WORLD in (name.strip().lower() for name in args.world.split(",")):
+        return _main_hddl(args)
     grid = Grid(
         worlds=parse_worlds(args.world),
         agents=parse_agents(args.agents),
@@ -158,6 +165,50 @@ def main(args: argparse.Namespace) -> int:
         chunk=args.chunk,
         overrides={world: {**beyond_paper_options(world, args, sets[world]), **sets[world]}
                    for world in grid.worlds},
+    )
+    print(describe(result))
+    return 0
+
+
+def _main_hddl(args: argparse.Namespace) -> int:
+    """``rhtn sweep --world hddl``: the sweep of one HDDL problem (:mod:`rhtn.lab.hddl_world`)."""
+    from rhtn.lab.grid import Grid, parse_agents, parse_probabilities
+    from rhtn.lab.hddl_world import AGENTS, HDDL_WORLD, parse_settings, run_hddl_episode
+    from rhtn.lab.sweep import run_sweep
+
+    if args.world.strip().lower() != HDDL_WORLD:
+        raise ConfigError(f"--world {args.world}: hddl is swept alone (its --set settings "
+                          f"name its files); sweep the other worlds in another run")
+    for flag, given in (("--wind", args.wind is not None), ("--gap", args.gap is not None),
+                        ("--energy-directive", args.energy_directive)):
+        if given:
+            raise ConfigError(f"{flag} is a grid worlds' option, not the hddl world's")
+    items = list(args.set)
+    if args.lookahead != 1:
+        if any(item.partition("=")[0].strip() == "lookahead" for item in items):
+            raise ConfigError("give the lookahead once: --lookahead or --set lookahead=N")
+        items.append(f"lookahead={args.lookahead}")
+    agents = parse_agents(args.agents)
+    others = [agent for agent in agents if agent not in AGENTS]
+    if others:
+        raise ConfigError(f"--agents: the hddl world runs {', '.join(AGENTS)}, not "
+                          f"{', '.join(others)}")
+    grid = Grid(
+        worlds=(HDDL_WORLD,),
+        agents=agents,
+        probabilities=parse_probabilities(args.p),
+        episodes=args.episodes,
+        base_seed=args.seed,
+    )
+    result = run_sweep(
+        grid,
+        args.out,
+        backend=args.backend,
+        workers=args.workers,
+        ray_address=args.ray_address,
+        chunk=args.chunk,
+        episode_fn=run_hddl_episode,
+        overrides={HDDL_WORLD: parse_settings(items)},
     )
     print(describe(result))
     return 0

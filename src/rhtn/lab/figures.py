@@ -47,9 +47,9 @@ def figure_name(world: str, measure: str) -> str:
 
 def _what_respawns(world: str) -> str:
     """``"red zones"``: the hazards of ``world``, plural ("obstacles" for an unknown world)."""
-    from rhtn.worlds.registry import WORLDS
+    from rhtn.lab.measures import world_info
 
-    info = WORLDS.get(world)
+    info = world_info(world)
     return "obstacles" if info is None else f"{info.hazard_kind}s"
 
 

@@ -13,6 +13,7 @@ import math
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from rhtn.lab.hddl_world import HDDLWorldInfo
     from rhtn.worlds.registry import WorldInfo
 
 #: The measure columns of the results store's ``episodes`` table, in a fixed order: the
@@ -24,27 +25,29 @@ MEASURE_COLUMNS: tuple[str, ...] = ("goals", "penalty", "gold", "deaths", "discr
 RESULT_KEYS: frozenset[str] = frozenset({"domain", "agent", "p", "seed", "ticks"})
 
 
-def _info(world: str) -> WorldInfo | None:
+def world_info(world: str) -> WorldInfo | HDDLWorldInfo | None:
+    """The registry's entry of ``world``; for ``hddl``, the HDDL world's (lab.hddl_world)."""
+    from rhtn.lab.hddl_world import HDDL_WORLD, hddl_info
     from rhtn.worlds.registry import WORLDS
 
-    return WORLDS.get(world)
+    return hddl_info() if world == HDDL_WORLD else WORLDS.get(world)
 
 
 def world_title(world: str) -> str:
     """The world's title (``oreschu`` -> ``O-RESCHU``); an unknown world's name in capitals."""
-    info = _info(world)
+    info = world_info(world)
     return world.upper() if info is None else info.title
 
 
 def measures_of(world: str) -> tuple[str, ...]:
     """The measures of ``world`` in its figures' order; an unknown world gets every column."""
-    info = _info(world)
+    info = world_info(world)
     return MEASURE_COLUMNS if info is None else info.measure_keys
 
 
 def measure_label(world: str, measure: str) -> str:
     """The axis label of ``measure`` in ``world`` (the measure's key when it has none)."""
-    info = _info(world)
+    info = world_info(world)
     if info is None or measure not in info.measure_keys:
         return measure
     return info.label(measure)
@@ -58,7 +61,7 @@ def measure_bounds(world: str, measure: str) -> tuple[float, float]:
     (goals of 5, gold of 10, deaths of 1), or none. Other worlds' measures are unbounded
     below unless their registry entry has a bound.
     """
-    info = _info(world)
+    info = world_info(world)
     low = 0.0 if measure in MEASURE_COLUMNS else -math.inf
     if info is None or measure not in info.measure_keys:
         return low, math.inf

@@ -81,9 +81,9 @@ _EXTRA_TABLE = (
 
 def _world_measures(world: str) -> tuple[str, ...]:
     """The measures a registered world's results must hold; none for an unknown world."""
-    from rhtn.worlds.registry import WORLDS
+    from rhtn.lab.measures import world_info
 
-    info = WORLDS.get(world)
+    info = world_info(world)
     return () if info is None else info.measure_keys
 _CLAIMS_TABLE = (
     "CREATE TABLE IF NOT EXISTS claims (world TEXT NOT NULL, config_hash TEXT NOT NULL, "

@@ -71,6 +71,8 @@ def world_configs(
     import hashlib
     import json
 
+    from rhtn.lab.hddl_world import HDDL_WORLD
+    from rhtn.lab.hddl_world import world_config as hddl_world_config
     from rhtn.worlds import make_config
     from rhtn.worlds.readings import SEMANTICS_VERSION
     from rhtn.worlds.strategies import Strategy
@@ -79,6 +81,9 @@ def world_configs(
     out = {}
     for world in worlds:
         given = dict(overrides.get(world, {}))
+        if world == HDDL_WORLD:  # its settings name files: lab.hddl_world hashes them
+            out[world] = hddl_world_config(given)
+            continue
         if "p" in given:
             raise ConfigError(f"{world}: p is swept (--p), it cannot be a fixed setting")
         options = {name: given.pop(name) for name in AGENT_OPTIONS if name in given}
