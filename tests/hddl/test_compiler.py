@@ -31,7 +31,7 @@ def test_static_predicates_stay_out_of_the_state():
     problem = load(*COURIER)
     assert "road" not in problem.layout.table
     assert set(problem.layout.table) == {"at", "here", "holding", "free"}
-    assert len(problem.state) == 4
+    assert len(problem.state.tables()) == 4
 
 
 def test_facts_names_every_fact_of_a_state():
@@ -88,3 +88,13 @@ def test_storage_switches_change_the_work_not_the_plan(switch: str):
     assert plan_of(problem) == plan_of(load(*COURIER))
     if switch == "static_predicates":
         assert "road" in problem.layout.table
+
+
+def test_a_states_hash_follows_its_facts_whatever_the_path():
+    # Two walks that end where they began give a state equal to the first, hash included.
+    problem = load(*COURIER)
+    apply = problem.domain.apply
+    hq, a = problem.objects.index("hq"), problem.objects.index("a")
+    back = apply(apply(problem.state, ("walk", hq, a)), ("walk", a, hq))
+    assert back == problem.state and hash(back) == hash(problem.state)
+    assert hash(apply(problem.state, ("walk", hq, a))) != hash(problem.state)

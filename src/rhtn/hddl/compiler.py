@@ -84,10 +84,25 @@ def is_synthetic(name: str) -> bool:
 class State(tuple):
     """A compiled HDDL state: one frozenset of argument tuples per dynamic predicate.
 
-    It is immutable and hashable; :meth:`rhtn.hddl.Problem.facts` names its facts.
+    The last item is the state's hash, kept up to date by every action from the facts it
+    adds and deletes (the XOR of one hash per fact), so that the planner's revisit
+    pruning hashes a state in constant time, however many facts it holds. It is
+    immutable; :meth:`rhtn.hddl.Problem.facts` names its facts.
     """
 
     __slots__ = ()
+
+    def __hash__(self) -> int:
+        return self[-1]
+
+    def tables(self) -> tuple[frozenset[tuple[int, ...]], ...]:
+        """The fact tables, one per dynamic predicate (without the hash)."""
+        return tuple(self[:-1])
+
+
+def fact_hash(index: int, fact: tuple[int, ...]) -> int:
+    """The hash one fact of table ``index`` adds to its state's hash."""
+    return hash((index, fact))
 
 
 class Compiled:
@@ -180,7 +195,11 @@ class _Compiler:
             p.name: tuple(frozenset(layout.objects_of(q.types)) for q in p.parameters)
             for p in dm.predicates.values()
         }
-        state = State(frozenset(facts[p]) for p in table)
+        code = 0
+        for p, index in table.items():
+            for fact in facts[p]:
+                code ^= fact_hash(index, fact)
+        state = State((*(frozenset(facts[p]) for p in table), code))
         self.all_objects = frozenset(range(len(objects)))
 
         for action in dm.actions.values():
@@ -234,13 +253,21 @@ class _Compiler:
             if not pre(state, args):
                 return None
             new = list(state)
+            code = state[-1]
             for index, dels, adds in effects:
                 facts = set(state[index])
                 for get in dels:
-                    facts.discard(get(args))
+                    fact = get(args)
+                    if fact in facts:
+                        facts.remove(fact)
+                        code ^= hash((index, fact))
                 for get in adds:
-                    facts.add(get(args))
+                    fact = get(args)
+                    if fact not in facts:
+                        facts.add(fact)
+                        code ^= hash((index, fact))
                 new[index] = frozenset(facts)
+            new[-1] = code
             return State(new)
 
         act.__name__ = action.name

@@ -28,7 +28,7 @@ class Problem:
         domain_model: the domain as read (:class:`~rhtn.hddl.model.DomainModel`).
         model: the problem as read (:class:`~rhtn.hddl.model.ProblemModel`).
         domain: the compiled :class:`rhtn.Domain`; its tasks take object ids (ints).
-        state: the initial :class:`~rhtn.hddl.compiler.State`.
+        state: the initial :class:`~rhtn.hddl.compiler.State` (fact tables, then its hash).
         tasks: the initial task list: ``("__top__",)`` for the problem's ``:htn`` and
             ``("__goal__",)`` when it has a goal (both synthetic, see
             :mod:`rhtn.hddl.compiler`).
