@@ -68,6 +68,8 @@ def skip_reason(kind: str, text: str) -> str | None:
         return f"{text!r} builds its own .venv (and runs the suite or the whole experiment)"
     if kind == "sh" and text.startswith("rhtn reproduce"):
         return f"{text!r} is make reproduce: thousands of episodes"
+    if kind == "sh" and text.startswith("rhtn ablate") and "--list" not in text:
+        return f"{text!r} reruns the paper's grid once per reading: hours"
     first = text.splitlines()[0]
     if kind == "python" and first in FRAGMENTS:
         return FRAGMENTS[first]

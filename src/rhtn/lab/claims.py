@@ -365,7 +365,7 @@ def _cause_adaptive_goals(world: Series, failing: tuple[float, ...]) -> str | No
     if not (goals[low_p].mean < goals[high_p].mean and penalty[low_p].mean >= _ENERGY * lost):
         return None
     return (
-        f"the repair of SPEC section 2 replaces a blocked step by the single safe move "
+        f"the repair of docs/worlds.md replaces a blocked step by the single safe move "
         f"closest to the goal, and in front of a red zone that never moves (p = "
         f"{_fmt(low_p)}) this sends an agent back and forth until its {_ENERGY} points run "
         f"out ({_fmt(lost)} of 5 agents an episode fail to arrive, having spent their "
@@ -399,9 +399,9 @@ def _level_against_band(
     gap = abs(pooled - edge) / abs(edge) * 100 if edge else math.inf
     return (
         f"over all p the mean is {_fmt(pooled)}, {_fmt(gap)}% {side} the band: the level "
-        f"differs from the paper's; no cause is known (the paper leaves open details SPEC "
-        f"had to fix, such as the simulated user and the respawn draws), and nothing was "
-        f"tuned to close the gap"
+        f"differs from the paper's; no cause is known (the paper leaves open details "
+        f"docs/worlds.md had to fix, such as the simulated user and the respawn draws), and "
+        f"nothing was tuned to close the gap"
     )
 
 

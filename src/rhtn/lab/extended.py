@@ -320,7 +320,7 @@ def _expectations(found: Mapping[str, list[dict]]) -> list[str]:
     if not base:
         return []
     lines = ["### Expectations", "",
-             "Stated before measuring (issue 7): `adaptive-plan` reaches more goals at lower "
+             "Stated before measuring: `adaptive-plan` reaches more goals at lower "
              "penalty than greedy Adaptive, with zero D-discrepancies; and every careful "
              "variant incurs no D-discrepancy, under wind too. Rule: \"more\" and \"lower\" "
              "hold when the paired 95% interval of the difference lies entirely on that side "

@@ -162,11 +162,11 @@ def _readings_lines(configs: dict) -> list[str]:
         parts = []
         for name, reading in readings.items():
             value = config.get(name, "not recorded")
-            mark = "" if value == reading.default else " (not SPEC v2's default)"
+            mark = "" if value == reading.default else " (not the default of docs/worlds.md)"
             parts.append(f"`{name}={_setting_text(value)}`{mark}")
         semantics = config.get("semantics", 1)
         lines.append(
-            f"- {world_title(world)} readings of SPEC section 5 (worlds' semantics version "
+            f"- {world_title(world)} readings of docs/worlds.md (worlds' semantics version "
             f"{semantics}): {', '.join(parts)}"
         )
     return lines
@@ -260,7 +260,7 @@ def write_report(directory: str | Path, replicates: int | None = None) -> Report
         "# R-HTN reproduction report",
         "",
         f"Written by `rhtn report` (rhtn {__version__}) from the stored episodes; the "
-        "experiment is the paper's Section 6 as fixed by SPEC section 4.",
+        "experiment is the paper's Section 6 as docs/worlds.md fixes it.",
         "",
         "## Configuration",
         "",
