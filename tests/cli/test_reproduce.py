@@ -49,7 +49,7 @@ def test_reproduce_takes_readings_and_fewer_replicates(tmp_path, capsys, monkeyp
                  "--set", "step_order=vertical"]) == 0
     assert "at least 2 of the 2 replicates" in capsys.readouterr().out
     text = (out / "REPORT.md").read_text()
-    assert "`step_order=vertical` (not SPEC v2's default)" in text
+    assert "`step_order=vertical` (not the default of docs/worlds.md)" in text
     assert main(["reproduce", "--out", str(out), "--replicates", "0"]) == 2
     assert "--replicates must be a whole number >= 1, not 0" in capsys.readouterr().err
 
