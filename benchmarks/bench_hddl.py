@@ -1,20 +1,25 @@
 """rhtn on the IPC total-order HTN benchmarks: every problem, a hard time limit, plans verified.
 
 Every problem of ``../shared/hddl/ipc-total-order`` (or ``$RHTN_HDDL_BENCHMARKS``), domain
-by domain, smallest problem file first, is planned by ``rhtn plan`` in its own
-subprocess, killed at the time limit (wall clock, Python's start and the parse
-included). Every plan is then checked by ``rhtn verify`` (untimed). One CSV row a
-problem (domain, problem, size, status, seconds, plan_length, verified, note) is written
-as soon as the problem is done, so an interrupted run keeps what it measured; the
-per-domain table (problems, solved, median and max time of the solved ones, verified,
-HyperTensioN's solved count from issue 11) is printed at the end as Markdown.
+by domain, smallest problem file first, is planned by ``rhtn plan --json`` in its own
+subprocess: the planner is given the time limit (its own clock: reading and search, as
+``rhtn plan --time-limit`` counts it) and is killed 5 s after it. A problem is solved
+when ``rhtn plan`` exits 0 with a plan; the table also counts the plans that came within
+the limit by the wall clock from the start of the subprocess (Python's start included),
+which on a loaded machine is the stricter figure. Every plan is then checked by ``rhtn
+verify`` (untimed). One CSV row a problem (domain, problem, size, status, seconds (wall),
+plan_length, verified, the planner's own load_seconds, search_seconds and expansions,
+note) is written as soon as the problem is done, so an interrupted run keeps what it
+measured; the per-domain table (problems, solved, solved within the limit by the wall
+clock, median and max wall time of the solved ones, verified, HyperTensioN's solved
+count from issue 11) is printed at the end as Markdown.
 
     .venv/bin/python benchmarks/bench_hddl.py --jobs 2 --time-limit 10 --out hddl.csv
     .venv/bin/python benchmarks/bench_hddl.py --domains Rover-GTOHP Transport
     .venv/bin/python benchmarks/bench_hddl.py --summarize hddl.csv   # the table again
 
 Statuses: ``solved`` (a plan, exit 0), ``failed`` (search space exhausted, exit 1),
-``timeout`` (exit 3 or killed at the limit), ``error`` (anything else: bad input, a
+``timeout`` (exit 3, or killed), ``error`` (anything else: bad input, a
 crash with a traceback; the note keeps the last line of stderr), ``skipped`` (not run:
 ``--give-up-after`` gave the domain up). ``--give-up-after N`` stops a domain after N
 consecutive timeouts, on the grounds that the larger problems after them would time out
@@ -26,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 import os
 import statistics
 import subprocess
@@ -33,10 +39,11 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 from rhtn.hddl.plan_reader import PlanFormatError, read_plan
 from rhtn.hddl.suite import (
@@ -59,9 +66,13 @@ CSV_FIELDS = (
     "seconds",
     "plan_length",
     "verified",
+    "load_seconds",
+    "search_seconds",
+    "expansions",
     "note",
 )
 TRACEBACK = "Traceback (most recent call last)"
+KILL_GRACE = 5.0  # seconds past the limit before the planner is killed (a loaded start)
 VERIFY_TIMEOUT = 300.0  # seconds; verification is not timed, only bounded
 
 
@@ -76,6 +87,9 @@ class Outcome:
     seconds: float | None = None
     plan_length: int | None = None
     verified: str = ""  # "yes", "no" or "" (no plan to verify)
+    load_seconds: float | None = None  # the planner's own figures (rhtn plan --json)
+    search_seconds: float | None = None
+    expansions: int | None = None
     note: str = ""
 
     def row(self) -> dict[str, str]:
@@ -88,6 +102,9 @@ class Outcome:
             "seconds": "" if self.seconds is None else f"{self.seconds:.3f}",
             "plan_length": "" if self.plan_length is None else str(self.plan_length),
             "verified": self.verified,
+            "load_seconds": _text(self.load_seconds),
+            "search_seconds": _text(self.search_seconds),
+            "expansions": _text(self.expansions),
             "note": self.note,
         }
 
@@ -102,8 +119,21 @@ class Outcome:
             seconds=float(row["seconds"]) if row["seconds"] else None,
             plan_length=int(row["plan_length"]) if row["plan_length"] else None,
             verified=row["verified"],
+            load_seconds=_number(row.get("load_seconds"), float),
+            search_seconds=_number(row.get("search_seconds"), float),
+            expansions=_number(row.get("expansions"), int),
             note=row.get("note", ""),
         )
+
+
+def _text(value: float | None) -> str:
+    """A CSV cell: empty for ``None``."""
+    return "" if value is None else str(value)
+
+
+def _number(cell: str | None, kind: Callable[[str], Any]) -> Any:
+    """A CSV cell read back: ``None`` when empty."""
+    return kind(cell) if cell else None
 
 
 def rhtn_command(*args: str) -> list[str]:
@@ -127,17 +157,18 @@ def last_line(text: str) -> str:
 
 
 def run_problem(problem: BenchmarkProblem, time_limit: float, workdir: Path) -> Outcome:
-    """Plan ``problem`` in a subprocess killed at ``time_limit`` seconds, then verify the plan."""
+    """Plan ``problem`` in a subprocess, then verify the plan.
+
+    The planner gets the limit itself (``--time-limit``: its own clock, reading included,
+    Python's start not) and stops on its own, reporting its expansions; it is killed
+    ``KILL_GRACE`` seconds after the limit, wall clock from the start of the subprocess.
+    The outcome keeps the wall-clock seconds too, so the table can count the plans that
+    came within the limit counting Python's start.
+    """
     plan_path = workdir / f"{problem.domain}--{problem.name}.plan"
-    command = rhtn_command(
-        "plan",
-        str(problem.domain_path),
-        str(problem.problem_path),
-        "--time-limit",
-        str(time_limit),
-        "--out",
-        str(plan_path),
-    )
+    files = (str(problem.domain_path), str(problem.problem_path))
+    command = rhtn_command("plan", *files, "--time-limit", str(time_limit), "--out", str(plan_path))
+    command.append("--json")
     base = Outcome(problem.domain, problem.name, problem.size, status="")
     start = time.perf_counter()
     try:
@@ -145,28 +176,46 @@ def run_problem(problem: BenchmarkProblem, time_limit: float, workdir: Path) -> 
             command,
             capture_output=True,
             text=True,
-            timeout=time_limit,
+            timeout=time_limit + KILL_GRACE,
             env=child_environment(),
             check=False,
         )
     except subprocess.TimeoutExpired:
-        return replace(base, status="timeout", seconds=time.perf_counter() - start)
+        return replace(base, status="timeout", seconds=time.perf_counter() - start, note="killed")
     seconds = time.perf_counter() - start
+    report = _json_report(done.stdout)
+    base = replace(
+        base,
+        load_seconds=report.get("load_seconds"),
+        search_seconds=report.get("search_seconds"),
+        expansions=report.get("expansions"),
+    )
     status = PLAN_EXIT.get(done.returncode, "error")
     if TRACEBACK in done.stderr:
         status = "error"  # an uncaught exception also exits 1: it is not "no plan"
+    note = "" if status == "solved" else last_line(done.stderr)
     if status == "solved" and not plan_path.exists():
-        status = "error"
-        note = "exit 0 but no plan was written"
-    else:
-        note = "" if status == "solved" else last_line(done.stderr)
+        status, note = "error", "exit 0 but no plan was written"
     if status != "solved":
+        plan_path.unlink(missing_ok=True)
         return replace(base, status=status, seconds=seconds, note=note)
     verified, length, note = verify_plan(problem, plan_path)
     plan_path.unlink(missing_ok=True)
     return replace(
         base, status=status, seconds=seconds, plan_length=length, verified=verified, note=note
     )
+
+
+def _json_report(stdout: str) -> dict[str, Any]:
+    """``rhtn plan --json``'s figures (load and search seconds, expansions), if it printed them."""
+    for line in reversed(stdout.splitlines()):
+        if line.startswith("{"):
+            try:
+                report = json.loads(line)
+            except ValueError:
+                return {}
+            return report if isinstance(report, dict) else {}
+    return {}
 
 
 def verify_plan(problem: BenchmarkProblem, plan_path: Path) -> tuple[str, int | None, str]:
@@ -292,35 +341,45 @@ class Run:
 
 
 def table(
-    outcomes: Iterable[Outcome], all_domains: Sequence[str], give_up_after: int | None
+    outcomes: Iterable[Outcome],
+    all_domains: Sequence[str],
+    give_up_after: int | None,
+    time_limit: float,
 ) -> str:
-    """The per-domain Markdown table: problems, solved, median/max time, verified, HyperTensioN."""
+    """The per-domain Markdown table: problems, solved, median/max time, verified, HyperTensioN.
+
+    "solved" counts ``rhtn plan``'s own verdict within the limit; "wall <= limit" those
+    of them whose subprocess, Python's start included, took no longer than the limit.
+    """
     by_domain: dict[str, list[Outcome]] = {domain: [] for domain in all_domains}
     for outcome in outcomes:
         by_domain.setdefault(outcome.domain, []).append(outcome)
     header = (
-        "| domain | problems | solved | median s | max s | verified | HyperTensioN | not run |\n"
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
+        f"| domain | problems | solved | wall <= {time_limit:g} s | median s | max s | verified "
+        "| HyperTensioN | not run |\n"
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
     )
     lines = [header]
-    totals = [0, 0, 0, 0, 0]
+    totals = [0, 0, 0, 0, 0, 0]
     for domain, rows in by_domain.items():
         solved = [row for row in rows if row.status == "solved"]
         times = [row.seconds for row in solved if row.seconds is not None]
         verified = sum(row.verified == "yes" for row in solved)
+        in_time = sum(t <= time_limit for t in times)
         skipped = sum(row.status == "skipped" for row in rows)
         reference = HYPERTENSION_SOLVED.get(domain)
         median = f"{statistics.median(times):.2f}" if times else "-"
         longest = f"{max(times):.2f}" if times else "-"
         shortfall = " (fewer)" if reference is not None and len(solved) < reference else ""
         lines.append(
-            f"| {domain} | {len(rows)} | {len(solved)}{shortfall} | {median} | {longest} | "
-            f"{verified} | {'-' if reference is None else reference} | {skipped or ''} |"
+            f"| {domain} | {len(rows)} | {len(solved)}{shortfall} | {in_time} | {median} | "
+            f"{longest} | {verified} | {'-' if reference is None else reference} | "
+            f"{skipped or ''} |"
         )
         for index, value in enumerate((len(rows), len(solved), verified, reference or 0, skipped)):
             totals[index] += value
     lines.append(
-        f"| **all** | {totals[0]} | {totals[1]} | | | {totals[2]} | {totals[3]} | "
+        f"| **all** | {totals[0]} | {totals[1]} | {totals[5]} | | | {totals[2]} | {totals[3]} | "
         f"{totals[4] or ''} |"
     )
     if give_up_after is not None:
@@ -377,7 +436,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         outcomes = read_outcomes(args.summarize)
         names = sorted({outcome.domain for outcome in outcomes}, key=str.lower)
         gave_up = any(outcome.status == "skipped" for outcome in outcomes)
-        print(table(outcomes, names, args.give_up_after if gave_up else None))
+        print(table(outcomes, names, args.give_up_after if gave_up else None, args.time_limit))
         return 0
     if not root.is_dir():
         print(
@@ -411,7 +470,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     load = " ".join(f"{value:.2f}" for value in os.getloadavg())
     elapsed = time.perf_counter() - start
     print(f"bench_hddl: done in {elapsed:.0f} s; load average {load}", file=sys.stderr)
-    print(table(outcomes, chosen, args.give_up_after))
+    print(table(outcomes, chosen, args.give_up_after, args.time_limit))
     return 0
 
 
