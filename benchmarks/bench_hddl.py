@@ -345,11 +345,14 @@ def table(
     all_domains: Sequence[str],
     give_up_after: int | None,
     time_limit: float,
+    sizes: dict[str, int] | None = None,
 ) -> str:
     """The per-domain Markdown table: problems, solved, median/max time, verified, HyperTensioN.
 
     "solved" counts ``rhtn plan``'s own verdict within the limit; "wall <= limit" those
     of them whose subprocess, Python's start included, took no longer than the limit.
+    ``sizes`` (domain -> its number of problems) counts the problems a run never reached
+    as not run.
     """
     by_domain: dict[str, list[Outcome]] = {domain: [] for domain in all_domains}
     for outcome in outcomes:
@@ -366,17 +369,20 @@ def table(
         times = [row.seconds for row in solved if row.seconds is not None]
         verified = sum(row.verified == "yes" for row in solved)
         in_time = sum(t <= time_limit for t in times)
-        skipped = sum(row.status == "skipped" for row in rows)
+        # A problem of the folder with no row was never reached (a run stopped short).
+        total = max(len(rows), (sizes or {}).get(domain, 0))
+        not_run = sum(row.status == "skipped" for row in rows) + total - len(rows)
         reference = HYPERTENSION_SOLVED.get(domain)
         median = f"{statistics.median(times):.2f}" if times else "-"
         longest = f"{max(times):.2f}" if times else "-"
         shortfall = " (fewer)" if reference is not None and len(solved) < reference else ""
         lines.append(
-            f"| {domain} | {len(rows)} | {len(solved)}{shortfall} | {in_time} | {median} | "
+            f"| {domain} | {total} | {len(solved)}{shortfall} | {in_time} | {median} | "
             f"{longest} | {verified} | {'-' if reference is None else reference} | "
-            f"{skipped or ''} |"
+            f"{not_run or ''} |"
         )
-        for index, value in enumerate((len(rows), len(solved), verified, reference or 0, skipped)):
+        counts = (total, len(solved), verified, reference or 0, not_run, in_time)
+        for index, value in enumerate(counts):
             totals[index] += value
     lines.append(
         f"| **all** | {totals[0]} | {totals[1]} | {totals[5]} | | | {totals[2]} | {totals[3]} | "
@@ -386,13 +392,13 @@ def table(
         lines.append("")
         lines.append(
             f"Run with `--give-up-after {give_up_after}`: a domain was given up after "
-            f"{give_up_after} consecutive timeouts in increasing size; "
-            + (
-                f"{totals[4]} problems in all were not run (column 'not run') and count "
-                "as unsolved."
-                if totals[4]
-                else "no domain reached that, every problem was run."
-            )
+            f"{give_up_after} consecutive timeouts in increasing size."
+        )
+    if totals[4]:
+        lines.append("")
+        lines.append(
+            f"'not run': {totals[4]} problems in all were not planned (given up on, or not "
+            "reached by a run stopped short); they count as unsolved."
         )
     return "\n".join(lines)
 
@@ -435,8 +441,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.summarize:
         outcomes = read_outcomes(args.summarize)
         names = sorted({outcome.domain for outcome in outcomes}, key=str.lower)
+        sizes = None
+        if root.is_dir():
+            names = domains(root)
+            sizes = {domain: len(problems(root, domain)) for domain in names}
         gave_up = any(outcome.status == "skipped" for outcome in outcomes)
-        print(table(outcomes, names, args.give_up_after if gave_up else None, args.time_limit))
+        limit = args.time_limit
+        print(table(outcomes, names, args.give_up_after if gave_up else None, limit, sizes))
         return 0
     if not root.is_dir():
         print(
