@@ -364,3 +364,16 @@ def test_a_task_met_again_on_its_own_branch_in_an_equal_state_is_pruned():
     d.add_method("loop", lambda s: [("never",)], name="give_up")
     d.revisit_tasks = frozenset({"loop"})
     assert rhtn.find_plan(d, 0, [("loop",)]) is None
+
+
+def test_explain_writes_a_tree_deeper_than_the_recursion_limit():
+    depth = sys.getrecursionlimit() + 500
+    d = rhtn.Domain("deep")
+    d.add_action(lambda s: s + 1, name="inc")
+    d.add_method("count", lambda s: [("inc",), ("count",)] if s < depth else [], name="step")
+    result = rhtn.decompose(d, 0, [("count",)])
+    assert result is not None
+    lines = result.explain().splitlines()
+    assert len(lines) == 2 * depth + 1
+    assert lines[0] == "('count',)  [step]" and lines[1] == "  ('inc',)"
+    assert lines[-1] == "  " * depth + "('count',)  [step]"

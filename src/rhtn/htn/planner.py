@@ -75,13 +75,20 @@ class TreeNode:
         return self.method is None
 
     def lines(self, indent: int = 0) -> list[str]:
-        """The subtree as indented text lines, one node a line."""
-        head = "  " * indent + repr(self.task)
-        if self.method is not None:
-            head += f"  [{self.method}]"
-        out = [head]
-        for child in self.children:
-            out.extend(child.lines(indent + 1))
+        """The subtree as indented text lines, one node a line.
+
+        Walked with an explicit stack, so a tree deeper than the recursion limit (a plan
+        of 100,000 recursive steps) is written too.
+        """
+        out = []
+        todo: list[tuple[TreeNode, int]] = [(self, indent)]
+        while todo:
+            node, depth = todo.pop()
+            head = "  " * depth + repr(node.task)
+            if node.method is not None:
+                head += f"  [{node.method}]"
+            out.append(head)
+            todo.extend((child, depth + 1) for child in reversed(node.children))
         return out
 
 
