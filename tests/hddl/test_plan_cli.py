@@ -94,3 +94,13 @@ def test_a_missing_file_exits_2(tmp_path: Path, capsys):
 def test_a_non_positive_time_limit_exits_2(capsys):
     assert main(["plan", DOMAIN, PROBLEM, "--time-limit", "0"]) == 2
     assert "--time-limit must be a positive number" in capsys.readouterr().err
+
+
+def test_a_free_parameter_of_a_later_action_is_bound_when_it_is_reached(capsys):
+    # ?s of (take ?b ?s) is bound by take's precondition after wake ran; the binder task
+    # the compiler uses for that never shows in the plan.
+    files = [str(FILES / "shelf-domain.hddl"), str(FILES / "shelf-problem.hddl")]
+    assert main(["plan", *files]) == 0
+    assert capsys.readouterr().out == (
+        "==>\n0 wake\n1 take b1 right\nroot 2\n2 fetch b1 -> m-fetch 0 1\n<==\n"
+    )
