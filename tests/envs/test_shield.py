@@ -325,3 +325,17 @@ def test_a_shielded_env_keeps_an_active_agent_active_when_nothing_is_wrong():
     env.reset(seed=0)
     env.step(0)
     assert env.unwrapped.world.status == [ACTIVE] and env.interventions == []
+
+
+def test_a_shield_takes_a_policy_class_and_refuses_a_non_policy_as_the_agent_does():
+    import rhtn
+    from rhtn.envs import MonsterEnv
+
+    assert DirectiveShield(MonsterEnv(), rhtn.Adaptive).check.policy == rhtn.Adaptive()
+    with pytest.raises(rhtn.ConfigError) as by_shield:
+        DirectiveShield(MonsterEnv(), 3)
+    with pytest.raises(rhtn.ConfigError) as by_agent:
+        rhtn.Agent(rhtn.Domain("d"), 3)
+    # One message; only the names it offers differ (a shield takes no Compliant).
+    assert str(by_shield.value).split(" (")[0] == str(by_agent.value).split(" (")[0]
+    assert str(by_shield.value).endswith("a Policy subclass or a Policy instance, not 3")

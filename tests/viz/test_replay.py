@@ -435,3 +435,19 @@ def test_a_compliant_agents_violations_are_listed_and_counted(browser, tmp_path_
     assert "ignored: Compliant" in text_of(browser, "#explain-text")
     assert "went ahead with\ndown(0)" in text_of(browser, "#explain-details")
     assert console_errors(browser) == []
+
+
+def test_agents_sharing_a_cell_show_one_disc_and_a_count_badge(browser, tmp_path_factory):
+    records = oreschu_records()
+    for record in records:
+        if record["type"] == "tick" and record["tick"] == 0:
+            record["agents"] = [dict(a, cell=[5, 3]) for a in record["agents"]]
+    page = tmp_path_factory.mktemp("badge") / "badge.html"
+    write_replay(records, page)
+    open_page(browser, page)
+    c = state(browser, "cellPx")
+    r = max(4, c * 0.22)
+    assert pixel(browser, 6 * c - r, 3 * c + r * 0.3) == hex_to_rgb(PALETTE["badge"])
+    set_slider(browser, 1)  # the agents are apart again: no badge
+    assert pixel(browser, 6 * c - r, 3 * c + r * 0.3) != hex_to_rgb(PALETTE["badge"])
+    assert console_errors(browser) == []

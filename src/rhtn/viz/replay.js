@@ -269,16 +269,17 @@
       if (!byCell.has(key)) byCell.set(key, []);
       byCell.get(key).push(agent);
     }
+    // As the painter does: several agents on one cell are the disc of the lowest id,
+    // full size, and a badge with their count.
     const placed = new Map();
     byCell.forEach(function (group) {
-      const perRow = Math.ceil(Math.sqrt(group.length));
-      const slot = cell / perRow;
-      group.forEach(function (agent, k) {
-        placed.set(agent.id, {
-          x: agent.cell[0] * cell + slot * (k % perRow) + slot / 2,
-          y: agent.cell[1] * cell + slot * Math.floor(k / perRow) + slot / 2,
-          r: slot / 2 - Math.max(1.5, cell / 12),
-        });
+      const first = group.reduce(function (a, b) { return String(b.id) < String(a.id) ? b : a; });
+      placed.set(first.id, {
+        x: first.cell[0] * cell + cell / 2,
+        y: first.cell[1] * cell + cell / 2,
+        r: Math.max(1, cell / 2 - Math.max(1.5, cell / 12)),
+        count: group.length,
+        at: first.cell,
       });
     });
     return placed;
@@ -287,8 +288,25 @@
   function drawAgents(tick, placed) {
     for (const agent of tick.agents) {
       const disc = placed.get(agent.id);
-      if (disc) drawDisc(agent, disc);
+      if (!disc) continue;
+      drawDisc(agent, disc);
+      if (disc.count > 1) drawBadge(disc.count, disc.at);
     }
+  }
+
+  // The count of agents sharing a cell, in its top-right corner (painter.py's _badge).
+  function drawBadge(count, at) {
+    const r = Math.max(4, cell * 0.22);
+    const x = (at[0] + 1) * cell - r;
+    const y = at[1] * cell + r;
+    ctx.beginPath();
+    ctx.arc(x, y, r, 0, 2 * Math.PI);
+    ctx.fillStyle = palette.badge;
+    ctx.fill();
+    ctx.lineWidth = 1;
+    ctx.strokeStyle = palette.background;
+    ctx.stroke();
+    text(String(count), x, y, r * 1.4, palette.badge_text);
   }
 
   function drawDisc(agent, disc) {
