@@ -318,7 +318,7 @@ def write_ablation(
     baseline = results[0]
     need = reproduced_at(replicates)
     lines = [
-        "# Ablation of SPEC section 5's readings",
+        "# Ablation of the readings of docs/worlds.md",
         "",
         f"Written by `{command}`. Each arm runs the paper's grid (three agents, 11 p, 100 "
         f"episodes per point) on {replicates} replicate seed sets (replicate r with base "
@@ -469,7 +469,7 @@ def misses_section(
     if here.is_file():
         table = read_table(here, "the ablation run beside these results")
         lines.append(
-            f"An ablation of SPEC section 5's readings was run beside these results: "
+            f"An ablation of the readings of docs/worlds.md was run beside these results: "
             f"[ablation/{ABLATION_FILE}](ablation/{ABLATION_FILE}) (with its heat map). "
             f"From it, for each claim not reproduced here:"
         )
