@@ -7,6 +7,7 @@ extra gives.
 
 from __future__ import annotations
 
+import os
 import re
 import shutil
 import subprocess
@@ -76,9 +77,15 @@ def make_dry_run(target: str, *extra: str) -> str:
     """The commands ``make -n target`` would run, in a copy without a venv."""
     if shutil.which("make") is None:
         pytest.skip("make is not installed")
+    # Under `make test TEST_EXTRAS=test,ray` (as .ci/run runs it) the outer make hands its
+    # command-line variables down through MAKEFLAGS: drop them, so the Makefile's own
+    # defaults are what this reads.
+    env = {k: v for k, v in os.environ.items()
+           if k not in {"MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES"}
+           and not k.endswith("_EXTRAS")}
     return subprocess.run(
         ["make", "-n", "-C", str(ROOT), target, "VENV=/nonexistent/venv", *extra],
-        capture_output=True, text=True, check=True,
+        capture_output=True, text=True, check=True, env=env,
     ).stdout
 
 
