@@ -44,3 +44,12 @@ def test_each_world_builds_its_own_domain_with_one_directive():
 def test_an_unknown_world_is_refused_by_name():
     with pytest.raises(ConfigError, match="unknown world 'mars'; choose one of oreschu, monster"):
         world_named("mars")
+
+
+def test_the_papers_worlds_are_the_builtin_entries_flagged_paper():
+    from rhtn.lab.grid import paper_grid
+    from rhtn.worlds.registry import BUILTIN_WORLDS, PAPER_WORLDS
+
+    assert PAPER_WORLDS == ("oreschu", "monster")
+    assert tuple(info.name for info in BUILTIN_WORLDS if info.paper) == PAPER_WORLDS
+    assert paper_grid().worlds == PAPER_WORLDS

@@ -51,7 +51,7 @@ def figure_outputs(
     folders = [figures]
     if extended:
         from rhtn.lab.extended import ARMS, EXTENDED_DIR
-        from rhtn.lab.grid import PAPER_WORLDS
+        from rhtn.worlds.registry import PAPER_WORLDS
 
         folders += [figures / f"{EXTENDED_DIR}-{arm.label}" for arm in ARMS]
         worlds = list(dict.fromkeys([*worlds, *PAPER_WORLDS]))  # the arms sweep these

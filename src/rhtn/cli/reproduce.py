@@ -47,9 +47,10 @@ def main(args: argparse.Namespace) -> int:
     """Sweep the paper's grid on every replicate (resuming what is stored), then report."""
     from rhtn.cli.report import describe_report
     from rhtn.extras import require
-    from rhtn.lab.grid import PAPER_WORLDS, paper_grid
+    from rhtn.lab.grid import paper_grid
     from rhtn.lab.replicates import check_replicates, run_replicates
     from rhtn.lab.report import write_report
+    from rhtn.worlds.registry import PAPER_WORLDS
 
     # Before any episode: the figures come last, and a sweep of hours should not end in this.
     require("plot", "rhtn reproduce (its figures)")

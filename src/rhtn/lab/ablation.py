@@ -24,9 +24,10 @@ from pathlib import Path
 from typing import Any
 
 from rhtn.lab.claims import CLAIMS, Claim
-from rhtn.lab.grid import PAPER_AGENTS, PAPER_EPISODES, PAPER_PROBABILITIES, PAPER_WORLDS, Grid
+from rhtn.lab.grid import PAPER_AGENTS, PAPER_EPISODES, PAPER_PROBABILITIES, Grid
 from rhtn.lab.measures import measures_of, world_title
 from rhtn.lab.replicates import Tally, replicate_dir, replicate_verdicts, reproduced_at, tally
+from rhtn.worlds.registry import PAPER_WORLDS
 
 ABLATION_FILE = "ABLATION.md"
 CSV_FILE = "ablation.csv"

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from rhtn.lab.grid import PAPER_WORLDS
 from rhtn.lab.measures import measures_of
 from rhtn.lab.stats import Cell, summarise
 from rhtn.lab.store import ResultsStore
+from rhtn.worlds.registry import PAPER_WORLDS
 
 
 def load_cells(directory: str | Path) -> tuple[list[Cell], dict, dict[str, str], int]:

@@ -33,10 +33,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
-from rhtn.lab.grid import PAPER_EPISODES, PAPER_PROBABILITIES, PAPER_WORLDS, Grid, world_seed
+from rhtn.lab.grid import PAPER_EPISODES, PAPER_PROBABILITIES, Grid, world_seed
 from rhtn.lab.measures import measure_label, measures_of, world_title
 from rhtn.lab.stats import Cell, Summary, mean_ci, summarise
 from rhtn.lab.store import ResultsStore
+from rhtn.worlds.registry import PAPER_WORLDS
 from rhtn.worlds.variants import CAREFUL, VARIANTS
 
 #: The folder of the extended results inside a results directory.

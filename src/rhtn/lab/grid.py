@@ -24,8 +24,6 @@ from rhtn.errors import ConfigError
 from rhtn.limits import MAX_SWEEP_EPISODES
 from rhtn.rebel.policies import PAPER_POLICIES
 
-#: The worlds of the paper, in the order the report shows them.
-PAPER_WORLDS: tuple[str, ...] = ("oreschu", "monster")
 #: The agent variants of the paper, in the order the figures list them.
 PAPER_AGENTS: tuple[str, ...] = tuple(policy.name for policy in PAPER_POLICIES)
 #: The respawn probabilities of the paper: 0, 0.05, ..., 0.5.
@@ -236,4 +234,6 @@ class Grid:
 
 def paper_grid(base_seed: int = 0) -> Grid:
     """The paper's experiment: both worlds, three agents, 11 probabilities, 100 episodes."""
+    from rhtn.worlds.registry import PAPER_WORLDS  # lazily: the store imports this module
+
     return Grid(PAPER_WORLDS, PAPER_AGENTS, PAPER_PROBABILITIES, PAPER_EPISODES, base_seed)

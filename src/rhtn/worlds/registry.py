@@ -218,18 +218,20 @@ MONSTER = WorldInfo(
 )
 """MONSTER (paper Section 6)."""
 
-WORLDS: Registry[WorldInfo] = Registry("world", "rhtn.worlds", WorldInfo, (ORESCHU, MONSTER))
+BUILTIN_WORLDS: tuple[WorldInfo, ...] = (ORESCHU, MONSTER)
+"""rhtn's own worlds, in the order the report shows them."""
+
+PAPER_WORLDS: tuple[str, ...] = tuple(info.name for info in BUILTIN_WORLDS if info.paper)
+"""The names of the paper's worlds (:attr:`WorldInfo.paper`), in the order the report
+shows them; read from rhtn's own entries, so a broken plugin cannot fail the import."""
+
+WORLDS: Registry[WorldInfo] = Registry("world", "rhtn.worlds", WorldInfo, BUILTIN_WORLDS)
 """Read-only: world name -> :class:`WorldInfo`, the paper's two first, then the plugins'."""
 
 
 def world_named(name: object) -> WorldInfo:
     """The world called ``name``, or :class:`ConfigError` listing the worlds."""
     return WORLDS.named(name)
-
-
-def paper_worlds() -> tuple[str, ...]:
-    """The names of the paper's worlds, in the order the report shows them."""
-    return tuple(name for name, info in WORLDS.items() if info.paper)
 
 
 def make_config(world: str, **overrides: Any) -> Any:
