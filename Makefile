@@ -30,8 +30,9 @@ reproduce: $(call stamp,$(REPRODUCE_EXTRAS))
 	$(BIN)/rhtn reproduce --out $(OUT)
 
 lint: $(call stamp,$(LINT_EXTRAS))
-	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks examples
 	$(BIN)/mypy
+	$(BIN)/mypy examples/plugin-world/src
 
 bench: $(call stamp,$(TEST_EXTRAS))
 	$(BIN)/python benchmarks/bench_core.py

@@ -61,6 +61,9 @@ def test_the_plugin_joins_both_registries_after_rhtns_own(plugin):
     assert list(WORLDS) == ["oreschu", "monster", "wildfire"]
     assert list(VARIANTS)[-1] == "adaptive-hold"
     assert WORLDS["wildfire"].label("lost") == "UAVs lost to the fire per episode (of 3)"
+    assert WORLDS["wildfire"].name == "wildfire"  # its simulator's, from its configuration
+    assert WORLDS["wildfire"].x_axis == "probability p that a burning cell spreads (per tick)"
+    assert VARIANTS["adaptive-hold"].drawing.marker == "P"
 
 
 def test_run_explain_replay_and_render_play_the_plugin_world(plugin, tmp_path, capsys):

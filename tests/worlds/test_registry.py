@@ -53,3 +53,12 @@ def test_the_papers_worlds_are_the_builtin_entries_flagged_paper():
     assert PAPER_WORLDS == ("oreschu", "monster")
     assert tuple(info.name for info in BUILTIN_WORLDS if info.paper) == PAPER_WORLDS
     assert paper_grid().worlds == PAPER_WORLDS
+
+
+def test_a_worlds_name_is_its_configurations_and_its_x_axis_names_its_hazards():
+    from rhtn.worlds.registry import DEFAULT_X_LABEL, ORESCHU
+
+    assert Oreschu.name == OreschuConfig.world == "oreschu"
+    assert Monster.name == MonsterConfig.world == "monster"
+    assert DEFAULT_X_LABEL.format(hazards="red zones") == ORESCHU.x_axis
+    assert ORESCHU.x_axis == "respawn probability p of the red zones (per tick)"

@@ -1,10 +1,11 @@
 """The paper's seven figures (Section 6) as PNG files, drawn from stored results.
 
 O-RESCHU: goals, penalty points, D-discrepancies; MONSTER: goals, gold, deaths,
-D-discrepancies. Each has x = the respawn probability p, one line per agent with its 95%
-confidence band, labelled axes, a legend and a title. matplotlib is imported here only,
-through its object API with the Agg canvas: no pyplot, so no global figure state and no
-display is ever touched.
+D-discrepancies. Each has x = the probability p that drives the hazards (labelled as the
+world's registry entry says), one line per agent with its 95% confidence band, labelled
+axes, a legend and a title. matplotlib is imported here only, through its object API
+with the Agg canvas: no pyplot, so no global figure state and no display is ever
+touched.
 
 A figure is drawn only when its data changed: each PNG's key (a sha256 of everything
 drawn on it: the series, the labels, the style, matplotlib's version) is kept beside the
@@ -45,12 +46,14 @@ def figure_name(world: str, measure: str) -> str:
     return f"{world}_{measure}.png"
 
 
-def _what_respawns(world: str) -> str:
-    """``"red zones"``: the hazards of ``world``, plural ("obstacles" for an unknown world)."""
+def _x_axis(world: str) -> str:
+    """The x-axis label of ``world``'s figures, from its registry entry (an unknown world's:
+    the default label, of "obstacles")."""
     from rhtn.lab.measures import world_info
+    from rhtn.worlds.registry import DEFAULT_X_LABEL
 
     info = world_info(world)
-    return "obstacles" if info is None else f"{info.hazard_kind}s"
+    return DEFAULT_X_LABEL.format(hazards="obstacles") if info is None else info.x_axis
 
 
 def _drawing(agent: str) -> Drawing:
@@ -141,7 +144,7 @@ def _figure_key(
                    for agent in sorted({c.agent for c in series})}],
         "matplotlib": matplotlib,
         "title": [world_title(world), measure_label(world, measure), subtitle,
-                  _what_respawns(world)],
+                  _x_axis(world)],
         "series": sorted(
             (c.agent, c.p, c.summary.mean, c.summary.ci_low, c.summary.ci_high, c.summary.n)
             for c in series
@@ -187,8 +190,7 @@ def _draw(world: str, measure: str, subtitle: str, series: Sequence[Cell], path:
                 alpha=0.18,
                 linewidth=0,
             )
-    respawning = _what_respawns(world)
-    axes.set_xlabel(f"respawn probability p of the {respawning} (per tick)")
+    axes.set_xlabel(_x_axis(world))
     axes.set_ylabel(measure_label(world, measure))
     where = f", {subtitle}" if subtitle else ""
     axes.set_title(

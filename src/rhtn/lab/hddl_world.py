@@ -84,6 +84,13 @@ class HDDLWorldInfo:
         )
 
     @property
+    def x_axis(self) -> str:
+        """The figures' x-axis label, worded as a grid world's by default."""
+        from rhtn.worlds.registry import DEFAULT_X_LABEL
+
+        return DEFAULT_X_LABEL.format(hazards=f"{self.hazard_kind}s")
+
+    @property
     def measure_keys(self) -> tuple[str, ...]:
         """The measures' keys, in the order of :data:`rhtn.hddl.online.MEASURES`."""
         return tuple(m.key for m in self.measures)

@@ -118,7 +118,6 @@ class Monster(GridWorld):
         assigned: the gold cells the user has assigned so far, in order.
     """
 
-    name = "monster"
     hazard_kind = "monster"
     config_type = MonsterConfig
     agents_setting = None

@@ -126,7 +126,6 @@ class Oreschu(GridWorld):
         reached: how many agents have reached their destination.
     """
 
-    name = "oreschu"
     hazard_kind = "red zone"
     config_type = OreschuConfig
     config: OreschuConfig

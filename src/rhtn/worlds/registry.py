@@ -92,6 +92,10 @@ HAZARDS = Layer("hazards", _cells_of_hazards)
 """Every hazard's cells."""
 
 
+DEFAULT_X_LABEL = "respawn probability p of the {hazards} (per tick)"
+"""The figures' x-axis label of a world that sets none (:attr:`WorldInfo.x_label`)."""
+
+
 @dataclass(frozen=True, slots=True)
 class WorldInfo:
     """Everything the rest of rhtn needs to know about one world.
@@ -111,6 +115,8 @@ class WorldInfo:
             cells, the grid showing through) or ``"monster"`` (one solid square).
         layers: the layers of an agent's observation, in order.
         paper: True for the paper's two worlds.
+        x_label: the figures' x-axis label; ``{hazards}`` in it is replaced by the hazards'
+            name, plural (``"red zones"``).
     """
 
     simulator: type[GridWorld]
@@ -122,6 +128,7 @@ class WorldInfo:
     hazard_drawing: str = "zone"
     layers: tuple[Layer, ...] = (OWN, OTHERS, HAZARDS, GOAL)
     paper: bool = field(default=False)
+    x_label: str = DEFAULT_X_LABEL
 
     def __post_init__(self) -> None:
         if self.hazard_drawing not in HAZARD_DRAWINGS:
@@ -159,6 +166,11 @@ class WorldInfo:
     def layer_names(self) -> tuple[str, ...]:
         """The names of :attr:`layers`, in order."""
         return tuple(layer.name for layer in self.layers)
+
+    @property
+    def x_axis(self) -> str:
+        """The figures' x-axis label, :attr:`x_label` with the hazards' name in it."""
+        return self.x_label.format(hazards=f"{self.hazard_kind}s")
 
     def measure(self, key: str) -> Measure:
         """The measure called ``key``; ConfigError naming the world's measures otherwise."""

@@ -62,6 +62,8 @@ class GridWorld:
             ReadingMemory`): this tick's random draws, the cell each agent came from.
     """
 
+    #: The world's name: its configuration class's ``world``, set for each subclass, so
+    #: it is written once.
     name: ClassVar[str]
     hazard_kind: ClassVar[str]
     config_type: ClassVar[type[WorldConfig]]
@@ -72,6 +74,11 @@ class GridWorld:
     # Set by each world's _start (through reset or set_up), not by __init__.
     state: GridState
     status: list[str]
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "config_type" in cls.__dict__:
+            cls.name = cls.config_type.world
 
     def __init__(self, config: Any = None, **overrides: Any) -> None:
         if config is None:

@@ -26,6 +26,7 @@ WILDFIRE = WorldInfo(
     hazard_char="^",
     hazard_drawing="zone",
     layers=(OWN, OTHERS, HAZARDS, GOAL),
+    x_label="probability p that a burning cell spreads (per tick)",
 )
 """WILDFIRE's entry in rhtn's world registry."""
 

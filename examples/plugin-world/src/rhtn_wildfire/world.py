@@ -151,7 +151,6 @@ class Wildfire(GridWorld):
         lost: UAVs lost to the fire.
     """
 
-    name = "wildfire"
     hazard_kind = "fire"
     config_type = WildfireConfig
     agent_kind = "UAV"
