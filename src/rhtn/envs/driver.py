@@ -220,6 +220,29 @@ class WorldDriver:
         return self._episode
 
 
+
+class PickledByReplay:
+    """Pickling for an environment that holds ``world`` and the ``driver`` that plays it.
+
+    The world's HTN domain is made of closures and cannot be pickled; the driver pickles
+    as its seed and the orders executed so far, and rebuilds the world by replaying them.
+    So an environment pickles everything but ``world`` and takes the driver's rebuilt one.
+    """
+
+    world: Any
+    driver: WorldDriver
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Everything but the world, which the driver pickles as its seed and orders."""
+        saved = dict(self.__dict__)
+        del saved["world"]
+        return saved
+
+    def __setstate__(self, saved: dict[str, Any]) -> None:
+        """Restore the attributes; the world is the one the driver rebuilt and replayed."""
+        self.__dict__.update(saved)
+        self.world = self.driver.world
+
 class _Replay:
     """A guard that answers each turn of one tick with the order recorded for it."""
 

@@ -32,7 +32,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from rhtn.envs.driver import WorldDriver, move_of
+from rhtn.envs.driver import PickledByReplay, WorldDriver, move_of
 from rhtn.envs.observations import MONSTER_LAYERS, layer_space, monster_observation
 from rhtn.envs.rendering import RENDER_MODES, check_render_mode, render
 from rhtn.envs.rewards import reward_term
@@ -44,7 +44,7 @@ SEED_BOUND = 2**31
 """A reset without a seed draws the episode's seed below this from the env's generator."""
 
 
-class MonsterEnv(gymnasium.Env):
+class MonsterEnv(gymnasium.Env, PickledByReplay):
     """MONSTER for Gymnasium (see the module docstring).
 
     Args:
@@ -121,17 +121,6 @@ class MonsterEnv(gymnasium.Env):
         info["deaths"] = float(deaths)
         reward = self.coin_reward * gold + self.death_reward * deaths
         return monster_observation(world), float(reward), terminated, truncated, info
-
-    def __getstate__(self) -> dict[str, Any]:
-        """Everything but the world, which the driver pickles as its seed and orders."""
-        saved = dict(self.__dict__)
-        del saved["world"]
-        return saved
-
-    def __setstate__(self, saved: dict[str, Any]) -> None:
-        """Restore the attributes; the world is the one the driver rebuilt and replayed."""
-        self.__dict__.update(saved)
-        self.world = self.driver.world  # type: ignore[assignment]
 
     def render(self) -> np.ndarray | str | None:
         """The current tick as an RGB array or a text map, per ``render_mode`` (None: nothing)."""

@@ -33,7 +33,7 @@ from gymnasium import spaces
 from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
 
-from rhtn.envs.driver import WorldDriver, move_of
+from rhtn.envs.driver import PickledByReplay, WorldDriver, move_of
 from rhtn.envs.observations import ORESCHU_LAYERS, layer_space, oreschu_observations
 from rhtn.envs.rendering import RENDER_MODES, check_render_mode, render
 from rhtn.envs.rewards import reward_term
@@ -45,7 +45,7 @@ SEED_BOUND = 2**31
 """A reset without a seed draws the episode's seed below this from the env's generator."""
 
 
-class OreschuEnv(ParallelEnv):
+class OreschuEnv(ParallelEnv, PickledByReplay):
     """O-RESCHU for PettingZoo's parallel API (see the module docstring).
 
     Args:
@@ -183,17 +183,6 @@ class OreschuEnv(ParallelEnv):
         # The world ends the episode when no agent is active or at the cap, never otherwise.
         self.agents = [n for n in live if not (terminated[n] or truncated[n])]
         return obs, rewards, terminated, truncated, infos
-
-    def __getstate__(self) -> dict[str, Any]:
-        """Everything but the world, which the driver pickles as its seed and orders."""
-        saved = dict(self.__dict__)
-        del saved["world"]
-        return saved
-
-    def __setstate__(self, saved: dict[str, Any]) -> None:
-        """Restore the attributes; the world is the one the driver rebuilt and replayed."""
-        self.__dict__.update(saved)
-        self.world = self.driver.world  # type: ignore[assignment]
 
     def render(self) -> np.ndarray | str | None:
         """The current tick as an RGB array or a text map, per ``render_mode`` (None: nothing)."""
