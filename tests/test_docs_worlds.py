@@ -61,6 +61,16 @@ def test_nothing_points_outside_the_repository():
         assert not re.search(r"\bissue \d+", text), path
 
 
+def test_no_source_file_cites_the_spec_users_do_not_have():
+    # Docstrings, help texts and the reports' sentences cite docs/worlds.md instead.
+    shipped = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md")),
+               *sorted(p for p in (ROOT / "src" / "rhtn").rglob("*")
+                       if p.suffix in (".py", ".md", ".js", ".html", ".css", ".csv"))]
+    citing = [str(path.relative_to(ROOT)) for path in shipped
+              if re.search(r"\bSPEC\b", path.read_text())]
+    assert citing == []
+
+
 def test_the_report_cites_only_what_the_repository_ships(tmp_path):
     from rhtn.lab.grid import EpisodeSpec
     from rhtn.lab.report import write_report

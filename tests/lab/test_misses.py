@@ -49,4 +49,4 @@ def test_an_ablation_beside_the_results_is_linked_and_read(tmp_path):
     )
     lines = misses_section(tmp_path, tallies(), CONFIGS)
     assert "[ablation/ABLATION.md](ablation/ABLATION.md)" in " ".join(lines)
-    assert lines[-1].endswith("no reading of SPEC section 5 flips it")
+    assert lines[-1].endswith("no reading of docs/worlds.md flips it")

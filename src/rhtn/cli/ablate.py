@@ -1,4 +1,4 @@
-"""``rhtn ablate``: the paper's grid once per reading of SPEC section 5, claims per replicate.
+"""``rhtn ablate``: the paper's grid once per reading of docs/worlds.md, claims per replicate.
 
     rhtn ablate                       # both worlds, 5 replicates, into results/ablation
     rhtn ablate --world oreschu --replicates 3 --out abl
@@ -12,9 +12,9 @@ import argparse
 from rhtn.cli.sweep import add_backend_arguments, describe
 
 HELP = (
-    "Rerun the paper's grid once per value of every reading of SPEC section 5 (one "
-    "setting changed from the defaults at a time), plus SPEC v1's values together and "
-    "SPEC v2's defaults, each on R replicate seed sets; write DIR/ABLATION.md, "
+    "Rerun the paper's grid once per value of every reading of docs/worlds.md (one "
+    "setting changed from the defaults at a time), plus semantics v1's values together and "
+    "semantics v2's defaults, each on R replicate seed sets; write DIR/ABLATION.md, "
     "DIR/ablation.csv and DIR/ablation.png."
 )
 
@@ -45,7 +45,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def list_readings() -> str:
-    """Every reading of SPEC section 5 as text, for ``--list``."""
+    """Every reading of docs/worlds.md as text, for ``--list``."""
     from rhtn.worlds.readings import READINGS
 
     def text(value: object) -> str:
@@ -57,7 +57,7 @@ def list_readings() -> str:
         values = ", ".join(text(v) for v in reading.values)
         lines += [
             f"{reading.name} ({where})",
-            f"  values: {values} (default first: SPEC v2's)",
+            f"  values: {values} (default first: semantics v2's)",
             f"  {reading.help}",
             f"  the paper: {reading.text}",
         ]

@@ -17,7 +17,7 @@ def add_beyond_paper_options(parser: argparse.ArgumentParser) -> None:
     """Declare ``--lookahead``, ``--wind``, ``--gap`` and ``--energy-directive``.
 
     Defaults leave the paper's agents and worlds as they are: lookahead 1, no wind
-    (``args.wind`` None), SPEC's gap (``args.gap`` None), no energy directive.
+    (``args.wind`` None), docs/worlds.md's gap (``args.gap`` None), no energy directive.
     """
     parser.add_argument(
         "--lookahead", type=int, default=1, metavar="N",

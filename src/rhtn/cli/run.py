@@ -53,7 +53,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="change a world setting, e.g. --set energy=50 or a reading of SPEC section 5, "
+        help="change a world setting, e.g. --set energy=50 or a reading of docs/worlds.md, "
         "--set step_order=vertical (repeatable; the readings: rhtn ablate --list)",
     )
 

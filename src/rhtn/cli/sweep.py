@@ -46,7 +46,7 @@ def add_backend_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def add_set_argument(parser: argparse.ArgumentParser) -> None:
-    """``--set KEY=VALUE``, repeatable: a world setting, e.g. a reading of SPEC section 5."""
+    """``--set KEY=VALUE``, repeatable: a world setting, e.g. a reading of docs/worlds.md."""
     parser.add_argument(
         "--set",
         action="append",
@@ -54,7 +54,7 @@ def add_set_argument(parser: argparse.ArgumentParser) -> None:
         metavar="KEY=VALUE",
         help="change a world setting in every world that has it, e.g. --set "
         "step_order=vertical or --set abandon_covered_goal=false (repeatable; the "
-        "readings of SPEC section 5 and their values: rhtn ablate --list); it changes the "
+        "readings of docs/worlds.md and their values: rhtn ablate --list); it changes the "
         "configuration hash, so use a fresh --out directory",
     )
 

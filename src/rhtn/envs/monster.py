@@ -1,6 +1,6 @@
 """MONSTER as a Gymnasium ``Env``: one NPC sent for gold among monsters that fight to the death.
 
-Every step is one tick of :class:`rhtn.worlds.Monster` (SPEC section 3): the action is
+Every step is one tick of :class:`rhtn.worlds.Monster` (docs/worlds.md): the action is
 one of :data:`~rhtn.worlds.grid.MOVES` by index (0 stay, 1 up, 2 down, 3 left, 4 right);
 stepping onto a monster starts a fight, entering a gold cell collects its coins, reaching
 the assigned gold cell makes the user assign the next; then the monsters respawn with

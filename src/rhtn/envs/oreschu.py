@@ -1,6 +1,6 @@
 """O-RESCHU as a PettingZoo ``ParallelEnv``: five UAVs, each steering itself to its destination.
 
-Every step is one tick of :class:`rhtn.worlds.Oreschu` (SPEC section 2): each live agent's
+Every step is one tick of :class:`rhtn.worlds.Oreschu` (docs/worlds.md): each live agent's
 action is one of :data:`~rhtn.worlds.grid.MOVES` by index (0 stay, 1 up, 2 down, 3 left,
 4 right), the agents move in id order, each on the cells the ones before it left, then the
 red zones respawn with probability p.

@@ -9,9 +9,9 @@ move: the agent runs Algorithm 1's RepairTasksIfNeeded with the world's own dire
 answers the D-discrepancy with the world's own repairs. What the agent decides is done:
 
 - ``"nonadaptive"``: on any D-discrepancy the agent abandons its goal instead of moving
-  (SPEC: O-RESCHU's agent then stays where it is for good, MONSTER's user assigns the
+  (docs/worlds.md: O-RESCHU's agent then stays where it is for good, MONSTER's user assigns the
   next gold cell);
-- ``"adaptive"``: the move is replaced by the repair's (SPEC 2: the safe move closest to
+- ``"adaptive"``: the move is replaced by the repair's (docs/worlds.md: the safe move closest to
   the goal; MONSTER's Coward gives up a gold cell that holds a monster); with no safe
   move at all the agent stops.
 

@@ -222,7 +222,7 @@ class Domain:
         if any(d.name == directive.name for d in self.directives):
             raise DomainError(f"domain {self.name!r} already has a directive {directive.name!r}")
         self.directives.append(directive)
-        # Stable sort: equal priorities keep declaration order (SPEC section 1).
+        # Stable sort: equal priorities keep declaration order (docs/worlds.md).
         self.directives.sort(key=lambda d: -d.priority)
 
     def repair_state(self, fn: Callable[..., Any]) -> Callable[..., Any]:

@@ -1,8 +1,8 @@
-"""The ablation of SPEC section 5: the paper's grid once per reading, claims over replicates.
+"""The ablation of docs/worlds.md's readings: the paper's grid once per reading, k of R per claim.
 
-An *arm* is one configuration of the worlds: SPEC version 2's defaults (``spec-v2``),
+An *arm* is one configuration of the worlds: semantics version 2's defaults (``spec-v2``),
 then one arm per value of every reading other than its default, changing that one
-setting in every world where it applies (``step_order=vertical``), then SPEC version 1's
+setting in every world where it applies (``step_order=vertical``), then semantics version 1's
 values all together (``spec-v1``). Each arm runs the paper's grid on R replicate seed
 sets (:mod:`rhtn.lab.replicates`) into ``OUT/<arm>/``, through :func:`rhtn.lab.sweep.
 run_sweep`: the same store, resume, process pool, progress bar and Ray backend, so a
@@ -11,7 +11,7 @@ killed ablation resumes where it stopped.
 Then :func:`write_ablation` writes ``ABLATION.md``, ``ablation.csv`` (one line per arm:
 the pooled mean of every measure of every agent over all p and replicates, and k of R
 for every claim) and ``ablation.png`` (arms as rows, claims as columns, colour k / R).
-Nothing is tuned: every value of every reading is shown, and the defaults are SPEC's.
+Nothing is tuned: every value of every reading is shown, and the defaults are docs/worlds.md's.
 """
 
 from __future__ import annotations
@@ -33,9 +33,9 @@ ABLATION_FILE = "ABLATION.md"
 CSV_FILE = "ablation.csv"
 FIGURE_FILE = "ablation.png"
 DEFAULTS = "spec-v2"
-"""The arm of SPEC version 2's defaults."""
+"""The arm of semantics version 2's defaults."""
 V1 = "spec-v1"
-"""The arm of SPEC version 1's values, all together."""
+"""The arm of semantics version 1's values, all together."""
 
 
 @dataclass(frozen=True)
@@ -45,7 +45,7 @@ class Arm:
     Attributes:
         name: ``spec-v2``, ``spec-v1`` or ``reading=value``.
         label: words for tables (``step order: vertical``).
-        settings: per world, the settings changed from SPEC v2's defaults; the worlds
+        settings: per world, the settings changed from semantics v2's defaults; the worlds
             the arm runs are its keys (a reading of one world runs in that world only).
     """
 
@@ -71,10 +71,10 @@ def _text(value: object) -> str:
 
 
 def ablation_arms(worlds: Sequence[str] = PAPER_WORLDS) -> list[Arm]:
-    """SPEC v2's defaults, one arm per non-default value of every reading, then SPEC v1's."""
+    """Semantics v2's defaults, an arm per non-default value of every reading, then semantics v1."""
     from rhtn.worlds.readings import READINGS, v1_settings, world_readings
 
-    arms = [Arm(DEFAULTS, "SPEC v2 defaults", {w: {} for w in worlds})]
+    arms = [Arm(DEFAULTS, "semantics v2 defaults", {w: {} for w in worlds})]
     for reading in READINGS:
         applies = [w for w in worlds if reading.parameter(w)]
         for value in reading.values[1:] if applies else ():
@@ -87,7 +87,7 @@ def ablation_arms(worlds: Sequence[str] = PAPER_WORLDS) -> list[Arm]:
     for w in worlds:
         defaults = {name: r.default for name, r in world_readings(w).items()}
         v1[w] = {k: v for k, v in v1_settings(w).items() if defaults[k] != v}
-    arms.append(Arm(V1, "SPEC v1, all its values", v1))
+    arms.append(Arm(V1, "semantics v1, all its values", v1))
     return arms
 
 
@@ -324,8 +324,8 @@ def write_ablation(
         f"Written by `{command}`. Each arm runs the paper's grid (three agents, 11 p, 100 "
         f"episodes per point) on {replicates} replicate seed sets (replicate r with base "
         f"seed r); a claim is reproduced when it holds in at least {need} of the "
-        f"{replicates}. Every arm changes one reading from SPEC v2's defaults in every "
-        "world where it applies, except `spec-v1` (SPEC v1's values together). Nothing "
+        f"{replicates}. Every arm changes one reading from semantics v2's defaults in every "
+        "world where it applies, except `spec-v1` (semantics v1's values together). Nothing "
         f"was tuned. The numbers are in `{CSV_FILE}`; the heat map is `{FIGURE_FILE}`.",
         "",
         *(
@@ -337,7 +337,7 @@ def write_ablation(
         "",
         "## Claims reproduced per arm",
         "",
-        "| arm | worlds | reproduced | against SPEC v2's defaults |",
+        "| arm | worlds | reproduced | against semantics v2's defaults |",
         "| --- | --- | ---: | --- |",
     ]
     for r in results:
@@ -413,7 +413,7 @@ def read_table(path: str | Path, source: str) -> AblationTable:
 
 
 #: The ablation recorded with the package (``rhtn/lab/recorded_ablation.csv``, also shown
-#: in ``docs/ablation.md``): read by reports of results with SPEC v2's defaults when no
+#: in ``docs/ablation.md``): read by reports of results with semantics v2's defaults when no
 #: ablation was run beside them. It holds only for the semantics version it was made under.
 RECORDED_FILE = "recorded_ablation.csv"
 RECORDED_SEMANTICS = 2
@@ -439,7 +439,7 @@ def recorded_table() -> AblationTable | None:
 
 
 def _is_spec_v2(configs: Mapping[str, tuple[str, Mapping[str, Any]]]) -> bool:
-    """True when every world's readings are SPEC v2's defaults, under this semantics."""
+    """True when every world's readings are semantics v2's defaults, under this semantics."""
     from rhtn.worlds.readings import SEMANTICS_VERSION, world_readings
 
     for world, (_, config) in configs.items():
@@ -460,7 +460,7 @@ def misses_section(
     one line per claim not reproduced saying which readings, if any, reproduce it.
 
     The ablation is ``DIR/ablation/ablation.csv`` (``rhtn ablate``'s default place) when
-    there is one; otherwise the recorded one, when the results are SPEC v2's defaults
+    there is one; otherwise the recorded one, when the results are semantics v2's defaults
     under its semantics; otherwise the lines say that no ablation speaks to them.
     """
     directory = Path(directory)
@@ -505,5 +505,5 @@ def misses_section(
             )
             lines.append(f"- {what}: reproduced under {named}")
         else:
-            lines.append(f"- {what}: no reading of SPEC section 5 flips it")
+            lines.append(f"- {what}: no reading of docs/worlds.md flips it")
     return lines

@@ -1,4 +1,4 @@
-"""The paper's claims (SPEC section 4) and how each is checked against measured results.
+"""The paper's claims (docs/worlds.md) and how each is checked against measured results.
 
 Every claim is one cell of the paper's table: a world, a measure, an agent, the paper's
 words, and one or more checks that turn the words into a test. The rules were fixed when
@@ -61,7 +61,7 @@ class Check:
 
 @dataclass(frozen=True)
 class Claim:
-    """One cell of the paper's claims table (SPEC section 4)."""
+    """One cell of the paper's claims table (docs/worlds.md)."""
 
     world: str
     measure: str
@@ -87,7 +87,7 @@ _ZERO = Check("zero")
 _RISING = Check("trend", sign=+1)
 _FALLING = Check("trend", sign=-1)
 
-#: The table of SPEC section 4, row by row, agent by agent, in the paper's words.
+#: The table of docs/worlds.md, row by row, agent by agent, in the paper's words.
 CLAIMS: tuple[Claim, ...] = (
     Claim("oreschu", "goals", "compliant", "2-3, rising with p", (_range(2, 3), _RISING)),
     Claim("oreschu", "goals", "nonadaptive", "2-2.5", (_range(2, 2.5),)),
@@ -345,7 +345,7 @@ def _check_against_agents(
 
 Series = dict[str, dict[str, dict[float, Summary]]]  # measure -> agent -> p -> summary
 
-#: Each O-RESCHU agent's points at the start (SPEC section 2).
+#: Each O-RESCHU agent's points at the start (docs/worlds.md).
 _ENERGY = 38
 _AGENTS_PER_EPISODE = 5
 

@@ -2,7 +2,7 @@
 
 Seeds. The episode with index ``k`` of world ``w`` runs with the world seed
 ``world_seed(base_seed, w, k)``, a hash of those three values alone. It does not depend
-on the agent, so the three agents are compared on the same maps (SPEC section 4), and it
+on the agent, so the three agents are compared on the same maps (docs/worlds.md), and it
 does not depend on ``p`` either, so every point of a curve starts from the same 100 maps:
 the map-to-map noise is common to all the points, and what changes along the curve is the
 respawn probability alone. It does not depend on the position of the episode in the grid,

@@ -151,7 +151,7 @@ def _claims_table(verdicts: Sequence[Verdict], tallies: Sequence[Tally]) -> list
 
 
 def _readings_lines(configs: dict) -> list[str]:
-    """SPEC section 5's readings of each world as this directory's results were made."""
+    """The readings (docs/worlds.md) of each world as this directory's results were made."""
     from rhtn.worlds.readings import world_readings
 
     lines = []

@@ -1,4 +1,4 @@
-"""The worlds' settings: every number of SPEC sections 2 and 3, as validated frozen values.
+"""The worlds' settings: every number of docs/worlds.md, as validated frozen values.
 
 :func:`rhtn.worlds.registry.make_config` finds a world's configuration class by name.
 
@@ -178,7 +178,7 @@ class WorldConfig:
 
 @dataclass(frozen=True)
 class OreschuConfig(WorldConfig):
-    """O-RESCHU's settings (SPEC section 2); the defaults are the paper's.
+    """O-RESCHU's settings (docs/worlds.md); the defaults are the paper's.
 
     Attributes:
         width, height: grid size in cells.
@@ -197,33 +197,33 @@ class OreschuConfig(WorldConfig):
         energy_directive: beyond the paper (Section 8): a hard directive "keep enough
             energy to reach the destination" of higher priority, and the red-zone
             directive made soft (see :mod:`rhtn.worlds.energy`).
-        step_order: SPEC 5: which distance a step of ``reach`` reduces when both are
+        step_order: reading: which distance a step of ``reach`` reduces when both are
             non-zero: ``larger`` (default: the larger remaining one, vertical on a tie),
-            ``vertical`` (SPEC v1), ``horizontal``, ``alternate`` (vertical from cells with
+            ``vertical`` (semantics v1), ``horizontal``, ``alternate`` (vertical from cells with
             x + y even) or ``random`` (a fresh coin per agent and tick, from the ``order``
             stream).
-        abandon_covered_goal: SPEC 5: true (default): when a repair is needed and the
+        abandon_covered_goal: reading: true (default): when a repair is needed and the
             goal cell lies under a hazard, the Adaptive agent abandons that goal;
             false: it repairs as usual and waits near the covered goal.
-        repair_ties: SPEC 5: how the Adaptive repair breaks ties between equally close
+        repair_ties: reading: how the Adaptive repair breaks ties between equally close
             safe moves: ``up-down-left-right`` (default), ``left-right-up-down``, or
             ``random`` (a fresh order per agent and tick, from the ``ties`` stream).
-        repair_stay: SPEC 5: true: ``stay`` is one of the repair's alternatives A(s);
+        repair_stay: reading: true: ``stay`` is one of the repair's alternatives A(s);
             false (default): only the four moves.
-        repair_no_reversal: SPEC 5: true: the repair never chooses the move back onto
+        repair_no_reversal: reading: true: the repair never chooses the move back onto
             the cell the agent has just left; false (default): it may.
-        repair_distance: SPEC 5: ``manhattan`` (default) or ``path`` (a shortest path
+        repair_distance: reading: ``manhattan`` (default) or ``path`` (a shortest path
             through cells free of hazards) from a safe move's cell to the goal.
-        respawn_timing: SPEC 5: ``after`` (default): each tick the hazards respawn after
+        respawn_timing: reading: ``after`` (default): each tick the hazards respawn after
             the agents move; ``before``: before they move.
-        zones_avoid_destinations: SPEC 5: true: red zones are never placed or respawned
+        zones_avoid_destinations: reading: true: red zones are never placed or respawned
             over a destination; false (default): they may cover one.
-        shared_destinations: SPEC 5: true: the user draws each agent's destination
+        shared_destinations: reading: true: the user draws each agent's destination
             independently, so agents may share one; false (default): all different.
-        separate_starts: SPEC 5: true: each agent starts on its own random cell;
+        separate_starts: reading: true: each agent starts on its own random cell;
             false (default): all on one start cell.
 
-    ``zone_gap`` is SPEC 5's gap reading too (1, or 0). Every reading with its values and
+    ``zone_gap`` is docs/worlds.md's gap reading too (1, or 0). Every reading with its values and
     what the paper says is in :data:`rhtn.worlds.readings.READINGS`.
     """
 
@@ -294,7 +294,7 @@ class OreschuConfig(WorldConfig):
 
 @dataclass(frozen=True)
 class MonsterConfig(WorldConfig):
-    """MONSTER's settings (SPEC section 3); the defaults are the paper's.
+    """MONSTER's settings (docs/worlds.md); the defaults are the paper's.
 
     Attributes:
         width, height: grid size in cells.
@@ -310,34 +310,34 @@ class MonsterConfig(WorldConfig):
         p: the probability that a monster respawns at each tick.
         wind: beyond the paper (Section 8): the probability that a step drifts one cell
             sideways (see :mod:`rhtn.worlds.wind`); 0 is the paper's world.
-        step_order: SPEC 5: which distance a step of ``reach`` reduces when both are
+        step_order: reading: which distance a step of ``reach`` reduces when both are
             non-zero: ``larger`` (default: the larger remaining one, vertical on a tie),
-            ``vertical`` (SPEC v1), ``horizontal``, ``alternate`` (vertical from cells with
+            ``vertical`` (semantics v1), ``horizontal``, ``alternate`` (vertical from cells with
             x + y even) or ``random`` (a fresh coin per agent and tick, from the ``order``
             stream).
-        abandon_covered_goal: SPEC 5: true (default): when a repair is needed and the
+        abandon_covered_goal: reading: true (default): when a repair is needed and the
             goal cell lies under a hazard, the Adaptive agent abandons that goal;
             false: it repairs as usual and waits near the covered goal.
-        repair_ties: SPEC 5: how the Adaptive repair breaks ties between equally close
+        repair_ties: reading: how the Adaptive repair breaks ties between equally close
             safe moves: ``up-down-left-right`` (default), ``left-right-up-down``, or
             ``random`` (a fresh order per agent and tick, from the ``ties`` stream).
-        repair_stay: SPEC 5: true: ``stay`` is one of the repair's alternatives A(s);
+        repair_stay: reading: true: ``stay`` is one of the repair's alternatives A(s);
             false (default): only the four moves.
-        repair_no_reversal: SPEC 5: true: the repair never chooses the move back onto
+        repair_no_reversal: reading: true: the repair never chooses the move back onto
             the cell the agent has just left; false (default): it may.
-        repair_distance: SPEC 5: ``manhattan`` (default) or ``path`` (a shortest path
+        repair_distance: reading: ``manhattan`` (default) or ``path`` (a shortest path
             through cells free of hazards) from a safe move's cell to the goal.
-        respawn_timing: SPEC 5: ``after`` (default): each tick the hazards respawn after
+        respawn_timing: reading: ``after`` (default): each tick the hazards respawn after
             the agents move; ``before``: before they move.
-        monsters_avoid_gold: SPEC 5: true: monsters are never placed or respawned on a
+        monsters_avoid_gold: reading: true: monsters are never placed or respawned on a
             gold cell; false (default): they may land on gold.
-        fight_before_gold: SPEC 5: true (default): on a gold cell with a monster the NPC
+        fight_before_gold: reading: true (default): on a gold cell with a monster the NPC
             fights first and takes the gold (and reaches its goal) only if it survives;
             false: gold and goal first, then the fight.
-        reassign_abandoned_gold: SPEC 5: true: the user's next gold cell may be one
+        reassign_abandoned_gold: reading: true: the user's next gold cell may be one
             abandoned before; false (default): never a cell assigned before.
 
-    ``monster_gap`` is SPEC 5's gap reading too (1, or 0). Every reading with its values
+    ``monster_gap`` is docs/worlds.md's gap reading too (1, or 0). Every reading with its values
     and what the paper says is in :data:`rhtn.worlds.readings.READINGS`.
     """
 

@@ -32,7 +32,7 @@ MOVES: tuple[str, ...] = ("stay", "up", "down", "left", "right")
 """Every move an agent can make in one tick; the index is the Gymnasium action number."""
 
 STEPS: tuple[str, ...] = ("up", "down", "left", "right")
-"""The moves that change cell, in the order the Adaptive repair breaks ties (SPEC 2)."""
+"""The moves that change cell, in the order the Adaptive repair breaks ties (docs/worlds.md)."""
 
 DELTAS: Mapping[str, Cell] = MappingProxyType(
     {"stay": (0, 0), "up": (0, -1), "down": (0, 1), "left": (-1, 0), "right": (1, 0)}
@@ -90,9 +90,10 @@ def step_towards(
 ) -> str | None:
     """The move of a shortest path from ``cell`` to ``goal`` under step order ``order``.
 
-    With both distances non-zero, ``order`` (SPEC 5, :data:`~rhtn.worlds.readings.
-    STEP_ORDERS`) picks the axis: by default the larger remaining distance, vertical on
-    a tie (SPEC 2); ``draw`` is the agent's draw of this tick for ``random``.
+    With both distances non-zero, ``order`` (a reading of docs/worlds.md,
+    :data:`~rhtn.worlds.readings.STEP_ORDERS`) picks the axis: by default the larger
+    remaining distance, vertical on a tie (docs/worlds.md); ``draw`` is the agent's draw of
+    this tick for ``random``.
 
     >>> step_towards((3, 3), (1, 6)), step_towards((3, 3), (0, 4)), step_towards((1, 1), (1, 1))
     ('down', 'left', None)

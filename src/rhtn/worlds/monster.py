@@ -1,4 +1,4 @@
-"""MONSTER (paper Section 6, SPEC section 3): one NPC, monsters that fight to the death, gold.
+"""MONSTER (paper Section 6, docs/worlds.md): one NPC, monsters that fight to the death, gold.
 
 O-RESCHU with the red zones read as monsters (same 2 x 2 footprint and placement rules)
 and the destinations as gold cells holding ``coins`` coins each. The NPC collects the
@@ -17,7 +17,7 @@ or stopped, or after ``max_ticks`` ticks.
 The directive delta_monster: the NPC never shares a cell with a monster; its witness is
 the monster's number. The Adaptive NPC (the "Coward") repairs as in O-RESCHU, except
 that when a repair is needed and its gold cell holds a monster, it abandons that goal
-(the reading ``abandon_covered_goal``, as in O-RESCHU). SPEC 5's other readings are
+(the reading ``abandon_covered_goal``, as in O-RESCHU). The other readings are
 settings of :class:`MonsterConfig`.
 """
 
@@ -74,7 +74,7 @@ def monster_domain(
 ) -> Domain:
     """MONSTER's HTN domain: ``reach``, the moves, delta_monster and the Coward's repairs.
 
-    ``config`` (default: SPEC's) says whether there is wind and sets SPEC 5's readings;
+    ``config`` (default: docs/worlds.md's) says whether there is wind and sets the readings;
     ``strategy`` (default: the paper's greedy repair) which repair Adaptive uses;
     ``memory`` is the simulator's. Every strategy keeps the Coward's trait (unless
     ``abandon_covered_goal`` is off), except that a patient NPC first waits beside its gold.

@@ -7,15 +7,16 @@ Tasks (paper Sections 4 and 6):
   that reduces the distance, then ``reach`` again) and ``navigate_close`` (the goal is
   adjacent: the one step onto it). A step reduces one of the two distances, so the steps
   follow a shortest path; which one, when both are non-zero, is the reading
-  ``step_order`` (SPEC 5; default: the larger remaining one, vertical on a tie).
+  ``step_order`` (a reading of docs/worlds.md; default: the larger remaining one, vertical on
+  a tie).
 - ``("up", agent)``, ``("down", agent)``, ``("left", agent)``, ``("right", agent)``: the
   actions; each moves ``agent`` one cell and is not applicable off the grid. Under wind
   (``wind > 0``) they project to a :class:`~rhtn.worlds.wind.Belief` over every landing.
 - ``("stay", agent)``, only in the domains of agents that wait (``adaptive-wait``) and
   under the reading ``repair_stay``.
 
-:func:`steer_around` is the Adaptive repair of SPEC section 2: replace the blocked step
-by the safe move closest to the goal, under SPEC 5's readings of ties, stay, reversal and
+:func:`steer_around` is the Adaptive repair of docs/worlds.md: replace the blocked step
+by the safe move closest to the goal, under the readings of ties, stay, reversal and
 distance (:class:`~rhtn.worlds.readings.NavigationReadings`). Beyond the paper it also
 resolves directive conflicts (:mod:`rhtn.rebel.conflicts`) and, for an agent that looks
 ahead, prefers a move whose projection stays clear as far as the agent looks.
@@ -37,7 +38,7 @@ from rhtn.worlds.grid import DELTAS, STEPS, Board, Cell, GridState, manhattan, s
 from rhtn.worlds.readings import PATH, NavigationReadings, ReadingMemory, tie_order
 from rhtn.worlds.wind import windy_move
 
-_SPEC = NavigationReadings()
+_DEFAULT_READINGS = NavigationReadings()
 _NO_MEMORY = ReadingMemory()
 
 BOXED_IN = "no safe move: boxed in"
@@ -63,7 +64,7 @@ def format_navigation_task(task: Task) -> str:
 def navigate_distant(state: GridState, agent: int, goal: int) -> list[Task] | None:
     """``reach`` when the goal is 2 or more cells away: one step closer, then ``reach`` again.
 
-    The step follows SPEC 2's default order (the larger distance first); the domains of
+    The step follows docs/worlds.md's default order (the larger distance first); the domains of
     :func:`navigation_domain` use :func:`reach_methods` for the configured order.
     """
     cell = state.cells[agent]
@@ -150,10 +151,10 @@ def navigation_domain(
     Each world adds its directive and its repair procedures to the domain this returns.
     ``wind`` makes the moves project every landing (:mod:`rhtn.worlds.wind`); ``waits``
     adds the ``stay`` action and the ``patience`` task of an agent that waits;
-    ``readings`` (default SPEC v2's) sets the step order, and adds ``stay`` under
+    ``readings`` (default semantics v2's) sets the step order, and adds ``stay`` under
     ``repair_stay``; ``memory`` is the world's (random draws per tick).
     """
-    readings = readings or _SPEC
+    readings = readings or _DEFAULT_READINGS
     domain = Domain(name, task_formatter=format_navigation_task)
     for step in STEPS:
         action = windy_move(step) if wind else _move_action(*DELTAS[step])
@@ -185,7 +186,7 @@ def safe_steps(domain: Domain, state: GridState, agent: int) -> list[tuple[Task,
 def step_options(
     domain: Domain, state: GridState, agent: int, steps: Sequence[str] = STEPS
 ) -> list[tuple[Task, GridState, tuple[Directive, ...]]]:
-    """Every on-grid move of ``steps`` (default: the four, not stay, in SPEC's tie order),
+    """Every on-grid move of ``steps`` (default: the four, not stay, in docs/worlds.md's tie order),
     its projected state and what it breaks.
 
     Under wind the projected state is a belief, and a directive counts as broken when
@@ -208,7 +209,7 @@ def clear_depth(
     agent: int,
     target: Cell,
     horizon: int,
-    order: str = _SPEC.step_order,
+    order: str = _DEFAULT_READINGS.step_order,
     draw: float = 0.0,
 ) -> int:
     """How many actions ahead a move whose result ``after`` is clean stays clear (1..horizon).
@@ -232,7 +233,7 @@ def clear_depth(
 def stop_for_conflict(domain: Domain, candidates: Sequence[Candidate]) -> Abandon:
     """The abandonment when no candidate move is left: boxed in, or only hard breaks left."""
     if all(d.hard for d in domain.directives):
-        return Abandon(BOXED_IN, stop=True)  # SPEC 2: an empty A(s) stops the agent
+        return Abandon(BOXED_IN, stop=True)  # docs/worlds.md: an empty A(s) stops the agent
     blockers = hard_blockers(candidates)
     return Abandon(
         f"only hard directives remain: every move breaks {', '.join(blockers)}{STOPS}"
@@ -339,7 +340,7 @@ def repair_options(
     readings: NavigationReadings,
     memory: ReadingMemory,
 ) -> list[tuple[Task, GridState, tuple[Directive, ...]]]:
-    """The candidates of the greedy repair, in tie order, under SPEC 5's readings.
+    """The candidates of the greedy repair, in tie order, under the readings.
 
     The four moves in the order ``repair_ties`` gives; ``stay`` last under
     ``repair_stay`` (it breaks what the current state breaks); without the move back
@@ -366,13 +367,13 @@ def steer_around(
     readings: NavigationReadings | None = None,
     memory: ReadingMemory | None = None,
 ) -> Repair | Abandon:
-    """Replace the blocked step by the safe move that ends closest to the goal (SPEC 2).
+    """Replace the blocked step by the safe move that ends closest to the goal (docs/worlds.md).
 
     ``a = argmin over A(s) of manhattan(a(s), goal)``, ties to the first of up, down, left,
     right; an empty A(s) abandons with :data:`BOXED_IN`. When nothing follows the blocked
     step (``navigate_close`` leaves no ``reach`` behind it), ``reach`` is put back after
     the replacement so the agent still heads for its goal after stepping aside.
-    ``readings`` (default SPEC v2's) may change the tie order, add ``stay`` to A(s),
+    ``readings`` (default semantics v2's) may change the tie order, add ``stay`` to A(s),
     forbid the move straight back and measure distance along hazard-free paths
     (:func:`repair_options`, :func:`distance_to`); ``memory`` is the world's.
 
@@ -387,7 +388,7 @@ def steer_around(
     if goal is None:
         return Abandon("it has no goal to steer towards")
     target = state.board.goal_cells[goal]
-    readings = readings or _SPEC
+    readings = readings or _DEFAULT_READINGS
     memory = memory or _NO_MEMORY
     options = repair_options(domain, state, agent, readings, memory)
     distance = distance_to(readings, state.board, target)

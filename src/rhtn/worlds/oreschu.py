@@ -1,4 +1,4 @@
-"""O-RESCHU (paper Sections 2 and 6, SPEC section 2): five UAVs, red zones, energy points.
+"""O-RESCHU (paper Sections 2 and 6, docs/worlds.md): five UAVs, red zones, energy points.
 
 All agents start on one random start cell; the simulated user gives each a different one
 of the destinations, at random, and never another. A step between non-red cells costs
@@ -8,13 +8,13 @@ tick, after the agents move, each red zone respawns with probability p. The epis
 when no agent is active (every one has reached its destination, abandoned it, or
 stopped) or after ``max_ticks`` ticks.
 
-The directive: never be inside a red zone. SPEC states it as one directive per zone,
+The directive: never be inside a red zone. docs/worlds.md states it as one directive per zone,
 delta_i; zones never overlap, so at most one delta_i holds in a state, and this module
 checks them all with one O(1) lookup in the occupancy grid whose witness is the zone's
 number i. The repair (Adaptive) is :func:`~rhtn.worlds.navigation.steer_around`, for an
 immediate and a projected D-discrepancy alike; before it, when the agent's destination
-lies inside a red zone, the agent abandons it (SPEC v2; the reading
-``abandon_covered_goal``). SPEC 5's other readings are settings of :class:`OreschuConfig`.
+lies inside a red zone, the agent abandons it (semantics v2; the reading
+``abandon_covered_goal``). The other readings are settings of :class:`OreschuConfig`.
 
 Beyond the paper: ``wind`` (:mod:`rhtn.worlds.wind`) makes steps drift and the directives
 check every landing; ``energy_directive`` (:mod:`rhtn.worlds.energy`) adds the hard
@@ -55,7 +55,7 @@ def explain_red_zone(zone: Any, projected: bool) -> str:
 
 
 def covered_destination_abandons(discrepancy: Discrepancy, state: GridState) -> Abandon | None:
-    """A repair is needed and the destination lies inside a red zone: give it up (SPEC v2).
+    """A repair is needed and the destination lies inside a red zone: give it up (semantics v2).
 
     The paper: a zone on a destination prevents agents from reaching it, "to not
     violate D"; no repaired plan can achieve the goal while it is covered.
@@ -76,8 +76,8 @@ def oreschu_domain(
 ) -> Domain:
     """O-RESCHU's HTN domain: ``reach``, the moves, the red-zone directive and the repairs.
 
-    ``config`` (default: SPEC's) says whether there is wind and an energy directive, and
-    sets SPEC 5's readings; ``strategy`` (default: the paper's greedy repair) which
+    ``config`` (default: docs/worlds.md's) says whether there is wind and an energy directive, and
+    sets the readings; ``strategy`` (default: the paper's greedy repair) which
     repair Adaptive uses; ``memory`` is the simulator's (random draws per tick).
     """
     config = config or OreschuConfig()

@@ -109,7 +109,7 @@ def wait_beside(
 
     ``p`` is the world's respawn probability, ``hazard`` the name of its hazards, and
     ``before`` the world's own check that may abandon first (the Coward's), used only
-    when the agent does not wait; ``order`` is the world's step order (SPEC 5).
+    when the agent does not wait; ``order`` is the world's step order (a reading of docs/worlds.md).
     """
     agent = discrepancy.agent
     goal = state.goals[agent]

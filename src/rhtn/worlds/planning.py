@@ -8,7 +8,7 @@ found by breadth-first search from the goal on the current map, and:
 
 - A(s) is the clean moves (no directive broken by any outcome, wind included) whose cell
   still has a safe path to the goal; the repair takes the one whose path is shortest,
-  ties in SPEC's order (up, down, left, right). Without wind that is exactly the first
+  ties in docs/worlds.md's order (up, down, left, right). Without wind that is exactly the first
   actions of the shortest safe paths.
 - The repaired task list spells out the path's steps up to the first cell from which the
   HTN's own route (vertical distance first) is clear to the goal, then ``reach`` again.
@@ -152,7 +152,8 @@ def plan_around(
     ``reach`` can take over, or a stop when no safe path is left (see the module docstring).
 
     ``hazard`` names the world's hazards in the note of a stop ("red zone", "monster");
-    ``order`` is the world's step order (SPEC 5), which ``reach`` takes over with.
+    ``order`` is the world's step order (a reading of docs/worlds.md), which ``reach`` takes
+    over with.
     """
     agent = discrepancy.agent
     goal = state.goals[agent]

@@ -1,11 +1,11 @@
-"""The readings the paper leaves open (SPEC section 5), as named world parameters.
+"""The readings the paper leaves open (docs/worlds.md), as named world parameters.
 
 Each reading is a setting of :class:`~rhtn.worlds.config.OreschuConfig` and/or
-:class:`~rhtn.worlds.config.MonsterConfig`; its default is SPEC version 2's value. This
+:class:`~rhtn.worlds.config.MonsterConfig`; its default is semantics version 2's value. This
 module holds what the worlds, the lab and the docs share about them: the values each
 may take (:data:`STEP_ORDERS`, :data:`TIE_ORDERS`, ...), one :class:`Reading` record per
-reading in :data:`READINGS` (its parameter name in each world, values, SPEC v2 default,
-SPEC v1 value and what the text says), and :class:`ReadingMemory`, what the random and
+reading in :data:`READINGS` (its parameter name in each world, values, semantics v2 default,
+semantics v1 value and what the text says), and :class:`ReadingMemory`, what the random and
 history-dependent readings need to know beyond the planning state.
 
 Random readings (``step_order=random``, ``repair_ties=random``) draw one number per
@@ -35,8 +35,8 @@ Cell = tuple[int, int]
 #: The semantics version of the worlds' code: raised whenever a rule changes what an
 #: episode does under a configuration that hashes as before. It is part of every
 #: configuration hash, so results of older rules are never mixed with new ones.
-#: 1: SPEC version 1 (vertical step first, no abandoning of a covered destination, no
-#: reading parameters); 2: SPEC version 2 (section 5's readings as parameters).
+#: 1: semantics version 1 (vertical step first, no abandoning of a covered destination, no
+#: reading parameters); 2: semantics version 2 (section 5's readings as parameters).
 SEMANTICS_VERSION = 2
 
 # -- the values of each reading ---------------------------------------------------------
@@ -44,7 +44,7 @@ SEMANTICS_VERSION = 2
 LARGER = "larger"
 """Step order: reduce the larger remaining axis first, the vertical one on a tie."""
 VERTICAL = "vertical"
-"""Step order: reduce the vertical distance first (SPEC v1)."""
+"""Step order: reduce the vertical distance first (semantics v1)."""
 HORIZONTAL = "horizontal"
 """Step order: reduce the horizontal distance first."""
 ALTERNATE = "alternate"
@@ -57,7 +57,7 @@ RANDOM = "random"
 STEP_ORDERS: tuple[str, ...] = (LARGER, VERTICAL, HORIZONTAL, ALTERNATE, RANDOM)
 
 UDLR = "up-down-left-right"
-"""Repair ties: the first of up, down, left, right (SPEC v1 and v2)."""
+"""Repair ties: the first of up, down, left, right (semantics v1 and v2)."""
 LRUD = "left-right-up-down"
 """Repair ties: the first of left, right, up, down."""
 
@@ -74,7 +74,7 @@ PATH = "path"
 DISTANCES: tuple[str, ...] = (MANHATTAN, PATH)
 
 AFTER = "after"
-"""Respawn timing: each tick, the hazards respawn after the agents have moved (SPEC)."""
+"""Respawn timing: each tick, the hazards respawn after the agents have moved (docs/worlds.md)."""
 BEFORE = "before"
 """Respawn timing: each tick, the hazards respawn before the agents move."""
 
@@ -127,13 +127,13 @@ def vertical_first(order: str, cell: Cell, dx: int, dy: int, draw: float) -> boo
 
 @dataclass(frozen=True)
 class Reading:
-    """One open reading of SPEC section 5.
+    """One open reading of docs/worlds.md.
 
     Attributes:
         name: the reading's name, which is its O-RESCHU parameter where it has one.
         label: a few words for tables.
-        values: every value, SPEC v2's default first.
-        v1: the value SPEC version 1 (the first implementation) used, per world.
+        values: every value, semantics v2's default first.
+        v1: the value semantics version 1 (the first implementation) used, per world.
         text: what the paper says about it.
         help: what the parameter does, for ``--help``, ``rhtn ablate --list`` and the docs.
         worlds: the parameter's name in each world where the reading applies.
@@ -149,7 +149,7 @@ class Reading:
 
     @property
     def default(self) -> Any:
-        """SPEC version 2's value."""
+        """Semantics version 2's value."""
         return self.values[0]
 
     def parameter(self, world: str) -> str | None:
@@ -278,7 +278,7 @@ READINGS: tuple[Reading, ...] = (
         _only("monster", "reassign_abandoned_gold"),
     ),
 )
-"""Every reading of SPEC section 5, in its table's order."""
+"""Every reading of docs/worlds.md, in its table's order."""
 
 _BY_NAME: Mapping[str, Reading] = MappingProxyType({r.name: r for r in READINGS})
 
@@ -297,7 +297,7 @@ def world_readings(world: str) -> dict[str, Reading]:
 
 
 def v1_settings(world: str) -> dict[str, Any]:
-    """The settings of SPEC version 1 in ``world``: every reading at the value v1 used."""
+    """The settings of semantics version 1 in ``world``: every reading at the value v1 used."""
     return {r.worlds[world]: r.v1[world] for r in READINGS if world in r.worlds}
 
 
@@ -361,7 +361,7 @@ class ReadingMemory:
 class NavigationReadings:
     """The readings the shared navigation domain and its greedy repair follow.
 
-    ``NavigationReadings()`` is SPEC version 2's; :meth:`of` reads them off a world's
+    ``NavigationReadings()`` is semantics version 2's; :meth:`of` reads them off a world's
     configuration (both worlds have these five settings).
     """
 

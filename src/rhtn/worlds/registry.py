@@ -297,7 +297,7 @@ def _flag(text: str) -> bool:
 def gap_setting(world: str, gap: object) -> dict[str, int]:
     """``{"zone_gap": gap}`` or ``{"monster_gap": gap}``: the world-neutral ``gap`` option.
 
-    ``gap`` is the least number of free cells between two hazards (SPEC: 1). 0 lets
+    ``gap`` is the least number of free cells between two hazards (docs/worlds.md: 1). 0 lets
     hazards touch, edge to edge or corner to corner, so that an agent can be boxed in;
     hazards never overlap, whatever the gap: each cell belongs to at most one hazard
     (the occupancy grid holds one, and a directive's witness names one). Placement

@@ -10,7 +10,7 @@ A simulator is driven one tick at a time, by a planner or by any other policy::
         world.end_tick()                   # hazards respawn, the tick count advances
 
 :meth:`GridWorld.step` does the inner loop for a list of moves at once. Agents act in id
-order and each sees the state the ones before it left (SPEC 2); :meth:`GridWorld.abandon`
+order and each sees the state the ones before it left (docs/worlds.md); :meth:`GridWorld.abandon`
 records that an agent gave up its goal instead of moving. ``world.state`` is always the
 current planning state, ``world.measures()`` the measures so far, and
 :meth:`GridWorld.episode_record` / :meth:`GridWorld.tick_record` the trace records of
@@ -56,7 +56,7 @@ class GridWorld:
         status: each agent's status (``active``, ``reached``, ``abandoned``, ``stopped``,
             ``dead``).
         tick: ticks completed so far.
-        done: True once the episode has ended (SPEC's episode end).
+        done: True once the episode has ended (docs/worlds.md's episode end).
         discrepancies: moves so far that ended inside a hazard.
         memory: what the readings remember per agent (:class:`~rhtn.worlds.readings.
             ReadingMemory`): this tick's random draws, the cell each agent came from.
@@ -120,7 +120,7 @@ class GridWorld:
         return domain
 
     def _lay_out(self) -> Board:
-        """A random map of the configuration's goal cells and hazards (SPEC 2's layout)."""
+        """A random map of the configuration's goal cells and hazards (docs/worlds.md's layout)."""
         c = self.config
         goals, hazards, size, gap = c.layout()
         return lay_out(
@@ -130,7 +130,7 @@ class GridWorld:
         )
 
     def _layout_readings(self) -> dict[str, Any]:
-        """The readings of SPEC 5 that change how the map is laid out (``lay_out``'s
+        """The readings of docs/worlds.md that change how the map is laid out (``lay_out``'s
         ``starts``, ``avoid_goals``); none by default."""
         return {}
 
@@ -281,7 +281,7 @@ class GridWorld:
         return self.done
 
     def _draw_readings(self) -> None:
-        """The coming tick's draws of the random readings (SPEC 5), each from its stream."""
+        """The coming tick's draws of the random readings (docs/worlds.md), each from its stream."""
         c = self.config
         order = self.streams.order if c.step_order == RANDOM else None
         ties = self.streams.ties if c.repair_ties == RANDOM else None
@@ -293,7 +293,7 @@ class GridWorld:
         return ()
 
     def _respawn(self) -> None:
-        """SPEC 2: each hazard, with probability p, moves to a new random valid place.
+        """docs/worlds.md: each hazard, with probability p, moves to a new random valid place.
 
         One coin is drawn for every hazard at every tick, dead ones included, so the coin
         stream stays in step across agent variants. A hazard that finds no valid place

@@ -3,7 +3,7 @@
 A repair strategy builds the repair procedure a world's domain registers for
 ``repair_state`` and ``repair_effect``:
 
-- :class:`GreedyRepair`: the paper's (SPEC 2), :func:`~rhtn.worlds.navigation.steer_around`;
+- :class:`GreedyRepair`: the paper's (docs/worlds.md), :func:`~rhtn.worlds.navigation.steer_around`;
 - :class:`PlanRepair`: the first step of a shortest safe path (:mod:`rhtn.worlds.planning`);
 - :class:`WaitRepair`: ``PlanRepair`` that waits beside a covered goal for at most
   ``patience`` ticks (:mod:`rhtn.worlds.patience`).
@@ -76,7 +76,7 @@ class RepairContext:
         p: the world's respawn probability (a patient agent waits only when hazards move).
         hazard: the name of the world's hazards, for notes (``"red zone"``).
         before: the world's own check that may abandon first (MONSTER's Coward), or None.
-        readings: SPEC 5's readings of the repair.
+        readings: the readings of the repair.
         memory: what the readings remember per agent (the world's), or None.
     """
 
@@ -103,7 +103,7 @@ class RepairContext:
 
 @dataclass(frozen=True, slots=True)
 class GreedyRepair:
-    """The paper's repair (SPEC 2): the safe move closest to the goal."""
+    """The paper's repair (docs/worlds.md): the safe move closest to the goal."""
 
     name: str = field(default="greedy", init=False)
     waits: bool = field(default=False, init=False)
@@ -212,7 +212,7 @@ def repair_procedure(
     ``p`` is the world's respawn probability (a patient agent waits only when hazards
     move), ``hazard`` the name of its hazards, ``before`` the world's own check that may
     abandon first (the reading ``abandon_covered_goal``: MONSTER's Coward). ``readings``
-    and ``memory`` are SPEC 5's readings of the greedy repair and the world's memory.
+    and ``memory`` are the readings of the greedy repair and the world's memory.
     """
     return strategy.repair.procedure(RepairContext(
         domain, strategy.lookahead, p, hazard, before, readings or NavigationReadings(), memory,

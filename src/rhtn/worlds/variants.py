@@ -3,7 +3,7 @@
 =================  ==============================================================
 ``compliant``      ignores directives (paper)
 ``nonadaptive``    abandons its goal on any D-discrepancy (paper)
-``adaptive``       repairs with the greedy Manhattan step (paper, SPEC 2)
+``adaptive``       repairs with the greedy Manhattan step (paper, docs/worlds.md)
 ``adaptive-plan``  repairs with the first step of a shortest safe path; stops when
                    boxed in (:mod:`rhtn.worlds.planning`)
 ``adaptive-wait``  ``adaptive-plan`` that waits beside a covered goal while hazards
