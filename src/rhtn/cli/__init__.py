@@ -2,6 +2,10 @@
 
 Each subcommand module defines ``HELP`` (one line), ``add_arguments(parser)`` and
 ``main(args) -> int``. Bad input ends with exit status 2 and one line on stderr.
+
+A command line that starts with a subcommand's name imports only that subcommand's
+module (``rhtn plan`` pays for neither the worlds' registry nor the lab); ``rhtn
+--help`` and anything else imports them all, to list each with its ``HELP``.
 """
 
 from __future__ import annotations
@@ -37,8 +41,12 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``rhtn`` parser with every subcommand whose module is present."""
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The ``rhtn`` parser with every subcommand whose module is present.
+
+    With ``command`` (a name in :data:`SUBCOMMANDS`), only that subcommand is added and
+    only its module imported: enough to parse a command line that starts with it.
+    """
     from rhtn.version import __version__
 
     parser = _Parser(
@@ -48,26 +56,29 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"rhtn {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, module_name in SUBCOMMANDS:
+        if command is not None and name != command:
+            continue
         try:
             module = importlib.import_module(module_name)
         except ModuleNotFoundError as err:
             if err.name == module_name:
                 continue  # that subcommand is not built yet
             raise
-        command = sub.add_parser(name, help=module.HELP, description=module.HELP)
-        module.add_arguments(command)
-        command.set_defaults(run=module.main)
+        subparser = sub.add_parser(name, help=module.HELP, description=module.HELP)
+        module.add_arguments(subparser)
+        subparser.set_defaults(run=module.main)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``rhtn`` command line; returns the process exit status."""
-    try:
-        parser = build_parser()  # reads the registries: a broken plugin fails here
+    args_given = sys.argv[1:] if argv is None else list(argv)
+    try:  # reads the registries: a broken plugin fails here
+        parser = build_parser(_command_named_first(args_given))
     except RhtnError as err:
         print(f"rhtn: error: {err}", file=sys.stderr)
         return 2
-    for arg in sys.argv[1:] if argv is None else argv:
+    for arg in args_given:
         if "\x00" in arg:  # no file name or value can hold one; open() would raise
             print(f"rhtn: error: argument {arg!r} holds a NUL character", file=sys.stderr)
             return 2
@@ -88,6 +99,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"rhtn {args.command}: interrupted", file=sys.stderr)
         return 130
+
+
+def _command_named_first(argv: Sequence[str]) -> str | None:
+    """The subcommand a command line starts with, or None (then every one is needed)."""
+    if argv and any(argv[0] == name for name, _ in SUBCOMMANDS):
+        return argv[0]
+    return None
 
 
 if __name__ == "__main__":  # pragma: no cover
