@@ -26,6 +26,7 @@ VARIANTS: dict[str, dict[str, bool]] = {
     "no memo": {"memo": False},
     "no first-action match": {"first_action": False},
     "no static subtask checks": {"static_subtasks": False},
+    "no pullup": {"pullup": False},
     "no static predicates": {"static_predicates": False},
     "no static index": {"index_static": False},
 }

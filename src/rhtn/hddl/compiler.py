@@ -65,6 +65,7 @@ from rhtn.hddl.model import (
     Subtask,
     is_variable,
 )
+from rhtn.hddl.pullup import PullUp
 from rhtn.htn.domain import Domain
 from rhtn.htn.tasks import Task
 
@@ -130,6 +131,7 @@ def compile_problem(
     static_predicates: bool = True,
     index_static: bool = True,
     memo: bool = True,
+    pullup: bool = True,
 ) -> Compiled:
     """Compile ``domain_model`` and ``problem`` into closures (see the module docstring).
 
@@ -141,9 +143,11 @@ def compile_problem(
     ``static_predicates=False`` keeps every predicate in the state, as if every one were
     dynamic; ``index_static=False`` scans a static predicate's facts instead of looking
     up an index on the bound arguments; ``memo=False`` stops remembering, across
-    branches, where a recursive task was met (see :attr:`rhtn.Domain.remember_visits`).
+    branches, where a recursive task was met (see :attr:`rhtn.Domain.remember_visits`);
+    ``pullup=False`` stops checking, in a method's own state, the literals of later
+    subtasks that nothing in between can make true (see :mod:`rhtn.hddl.pullup`).
     """
-    compiler = _Compiler(domain_model, problem, first_action, static_subtasks)
+    compiler = _Compiler(domain_model, problem, first_action, static_subtasks, pullup)
     compiled = compiler.run(dejavu, static_predicates, index_static)
     compiled.domain.remember_visits = memo and bool(compiled.revisit_tasks)
     return compiled
@@ -152,8 +156,10 @@ def compile_problem(
 class _Compiler:
     def __init__(
         self, domain_model: DomainModel, problem: ProblemModel, first_action: bool,
-        static_subtasks: bool,
+        static_subtasks: bool, pullup: bool,
     ) -> None:
+        self.pull_up = pullup
+        self.pullup: PullUp | None = None
         self.merge_first = first_action
         self.merge_static = static_subtasks
         self.dm = domain_model
@@ -201,6 +207,8 @@ class _Compiler:
                 code ^= fact_hash(index, fact)
         state = State((*(frozenset(facts[p]) for p in table), code))
         self.all_objects = frozenset(range(len(objects)))
+        if self.pull_up:
+            self.pullup = PullUp(dm, layout)
 
         for action in dm.actions.values():
             self.domain.add_action(self._action(action), name=action.name)
@@ -335,6 +343,8 @@ class _Compiler:
             if not more and sub.name in dm.actions and sub.args.count(var) == 1:
                 deferred.setdefault(k, []).append(var)
         deferred_vars = {v for vs in deferred.values() for v in vs}
+        if self.pullup is not None:
+            formulas.extend(self._pulled_up(method, formulas, deferred_vars))
         used = {t for sub in subtasks for t in sub.args}
         for f in formulas:
             used |= free_variables(f)
@@ -344,6 +354,41 @@ class _Compiler:
         builders = [self._builder(sub, slots, k in deferred) for k, sub in enumerate(subtasks)]
         return _method_closure(method.name, eq_checks, const_checks, type_checks, head,
                                matcher, builders)
+
+    def _pulled_up(
+        self, method: Method, formulas: list[Formula], deferred: set[str]
+    ) -> list[Formula]:
+        """The later subtasks' literals this method can decide in its own state.
+
+        What the first subtask needs holds here by definition; a later one's literal
+        when no action the subtasks before it can run makes it true (see
+        :mod:`rhtn.hddl.pullup`). Literals over the method's variables join the match
+        (so they bind what would otherwise be enumerated by type); those that mention
+        a parameter bound later by a binder, or a variable of a subtask's own method,
+        become an ``exists`` test, so that no new choice point appears.
+        """
+        pull = self.pullup
+        assert pull is not None
+        types: dict[str, tuple[str, ...]] = {p.name: p.types for p in method.parameters}
+        have = {f for g in formulas for f in conjuncts(g)}
+        picked: list[Formula] = []
+        existential: set[str] = set(deferred)
+        for k, sub in enumerate(method.subtasks):
+            if k == 0 and sub.name in self.dm.actions:
+                continue  # the first action's precondition is the first-action match's
+            entry = pull.subtask_entry(sub)
+            if entry is None:
+                continue
+            types.update(entry.existential)
+            existential |= entry.existential.keys()
+            between = pull.actions_of(method.subtasks[:k])
+            for f in entry.literals:
+                if f not in have and (k == 0 or pull.is_stable(f, types, between)):
+                    have.add(f)
+                    picked.append(f)
+        direct = [f for f in picked if not free_variables(f) & existential]
+        return direct + _existential_groups(
+            [f for f in picked if free_variables(f) & existential], existential, types)
 
     def _static_part(self, formula: Formula) -> list[Formula]:
         """The top-level conjuncts of ``formula`` that only static predicates decide."""
@@ -439,6 +484,25 @@ def _method_closure(
     fn.__name__ = name
     fn.__qualname__ = f"hddl method {name}"
     return fn
+
+
+def _existential_groups(
+    literals: list[Formula], existential: set[str], types: dict[str, tuple[str, ...]]
+) -> list[Formula]:
+    """One ``exists`` per group of literals linked by their existential variables."""
+    groups: list[tuple[set[str], list[Formula]]] = []
+    for f in literals:
+        own = free_variables(f) & existential
+        linked = [g for g in groups if g[0] & own]
+        merged: tuple[set[str], list[Formula]] = (set(own), [])
+        for g in linked:
+            merged[0].update(g[0])
+            merged[1].extend(g[1])
+            groups.remove(g)
+        merged[1].append(f)
+        groups.append(merged)
+    return [Exists(tuple(Parameter(v, types[v]) for v in sorted(vs)), And(tuple(fs)))
+            for vs, fs in groups]
 
 
 def _instantiate(action: Action, args: Sequence[str]) -> Formula:

@@ -27,6 +27,7 @@ from rhtn.hddl.model import (
     And,
     Atom,
     Equal,
+    Exists,
     Forall,
     Formula,
     Imply,
@@ -207,6 +208,8 @@ def _test(formula: Formula, slots: dict[str, int], layout: Layout) -> Test | boo
         return lambda state, env: any(p(state, env) for p in parts)
     if isinstance(formula, Imply):
         return _test(Or((Not(formula.condition), formula.consequence)), slots, layout)
+    if isinstance(formula, Exists) and _dense(slots):
+        return _exists_by_matching(formula, slots, layout)
     # forall / exists: every (some) combination of objects of the variables' types.
     inner_slots = dict(slots)
     base = max(slots.values(), default=-1) + 1
@@ -227,6 +230,29 @@ def _test(formula: Formula, slots: dict[str, int], layout: Layout) -> Test | boo
     def exists(state: Any, env: Env) -> bool:
         head = env if len(env) == width else env[:width]
         return any(body(state, head + combo) for combo in combos)
+
+    return exists
+
+
+def _dense(slots: Mapping[str, int]) -> bool:
+    """True when the slots are exactly 0 .. n-1, one variable each (as a matcher needs)."""
+    return sorted(slots.values()) == list(range(len(slots)))
+
+
+def _exists_by_matching(formula: Exists, slots: Mapping[str, int], layout: Layout) -> Test:
+    """``exists`` decided by matching its body's atoms against the state, not by trying
+    every combination of objects: the first binding found answers."""
+    matcher, head, _ = compile_matcher(conjuncts(formula.body), dict(slots),
+                                       list(formula.variables), layout)
+    width = len(slots)
+    if matcher is None:  # pragma: no cover - an exists always has a variable to bind
+        return head or _TRUE
+
+    def exists(state: Any, env: Env) -> bool:
+        bound = env if len(env) == width else env[:width]
+        if head is not None and not head(state, bound):
+            return False
+        return next(matcher(state, bound), None) is not None
 
     return exists
 

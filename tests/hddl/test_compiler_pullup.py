@@ -1,0 +1,95 @@
+"""Pull-up: later subtasks' literals decided in a method's own state, soundly."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import rhtn
+from rhtn.hddl import load, parse_domain, parse_problem
+
+FILES = Path(__file__).parent / "files"
+FLEET = (FILES / "fleet-domain.hddl", FILES / "fleet-problem.hddl")
+
+
+def run(problem: rhtn.hddl.Problem) -> tuple[list[str], int]:
+    found = rhtn.decompose(problem.domain, problem.state, problem.tasks)
+    assert found is not None
+    return [problem.name_task(a) for a in found.plan], found.expansions
+
+
+def test_fleet_binds_the_pick_up_place_from_the_parcel_before_driving():
+    # (at ?p ?from) two levels down (deliver -> load -> pick) binds ?from = d at once; no
+    # drive adds (at parcel ...), trucks and parcels being disjoint types. (empty ?t)
+    # binds the truck, from the state: t2 comes first there.
+    plan, expansions = run(load(*FLEET))
+    assert plan == ["drive t2 e d", "pick t2 d p1", "drive t2 d c", "drive t2 c b",
+                    "drop t2 b p1"]
+    assert expansions == 33
+
+
+def test_without_pullup_every_place_is_driven_to_first():
+    plan, expansions = run(load(*FLEET, pullup=False))
+    assert plan == ["drive t1 a b", "drive t1 b c", "drive t1 c d", "pick t1 d p1",
+                    "drive t1 d c", "drive t1 c b", "drop t1 b p1"]
+    assert expansions == 159
+
+
+def test_types_that_share_objects_keep_the_literal_out():
+    # With the parcel typed as any thing, drive's (at ?t ?b) could make (at ?p ?from)
+    # true: only (empty ?t) is pulled up (it picks t2 first), and the pick-up place is
+    # enumerated by driving there again.
+    text = FLEET[0].read_text().replace(
+        ":parameters (?p - parcel ?from ?to - place ?t - truck)",
+        ":parameters (?p - thing ?from ?to - place ?t - truck)")
+    domain = parse_domain(text)
+    problem = parse_problem(FLEET[1].read_text(), domain)
+    plan, expansions = run(problem)
+    assert plan[-1] == "drop t2 b p1"
+    assert expansions == 102
+
+
+MAKE_USE = """
+(define (domain MakeUse)
+  (:requirements :typing :hierarchy :negative-preconditions)
+  (:types part)
+  (:predicates (ready ?x - part) (used ?x - part) (broken ?x - part))
+  (:task work :parameters ())
+  (:task prepare :parameters (?x - part))
+  (:method m-work
+    :parameters (?x - part)
+    :task (work)
+    :ordered-subtasks (and (prepare ?x) (use ?x)))
+  (:method m-prepare
+    :parameters (?x - part)
+    :task (prepare ?x)
+    :ordered-subtasks (make ?x))
+  (:action make
+    :parameters (?x - part)
+    :precondition (broken ?x)
+    :effect (and (ready ?x) (not (broken ?x))))
+  (:action use
+    :parameters (?x - part)
+    :precondition (and (ready ?x) (not (broken ?x)))
+    :effect (used ?x)))
+"""
+
+
+def test_a_literal_an_earlier_subtask_can_make_true_is_not_pulled_up():
+    # (ready ?x) is false in the initial state and make adds it; (not (broken ?x)) is
+    # false too and make deletes it. Checking either in m-work's state would lose the plan.
+    domain = parse_domain(MAKE_USE)
+    problem = parse_problem("""(define (problem p) (:domain MakeUse)
+      (:objects a b - part) (:htn :ordered-subtasks (work)) (:init (broken b)))""", domain)
+    assert run(problem)[0] == ["make b", "use b"]
+
+
+def test_the_first_subtasks_entry_prunes_too():
+    # (broken ?x), prepare's entry (through make), holds in m-work's own state: with it
+    # ?x is bound to b at once instead of trying a first.
+    domain = parse_domain(MAKE_USE)
+    text = """(define (problem p) (:domain MakeUse)
+      (:objects a b - part) (:htn :ordered-subtasks (work)) (:init (broken b)))"""
+    on = run(parse_problem(text, domain))
+    off = run(parse_problem(text, domain, pullup=False))
+    assert on[0] == off[0] == ["make b", "use b"]
+    assert (on[1], off[1]) == (5, 7)
