@@ -109,3 +109,22 @@ def test_importing_a_layer_loads_nothing_above_it(package, absent):
                          check=True, env={"PYTHONPATH": str(SRC), "PATH": ""}).stdout
     loaded = set(eval(out))  # a printed list of names
     assert loaded.isdisjoint(absent), sorted(loaded & set(absent))
+
+
+def test_importing_the_lab_and_the_cli_loads_no_plugin():
+    """Entry points load on a registry's first lookup, never on an import: a broken plugin
+    cannot break ``import rhtn.lab``, and importing costs no scan of the installed
+    distributions."""
+    modules = sorted(m for m in MODULES if m.startswith(("rhtn.lab", "rhtn.cli"))
+                     and m != "rhtn.cli.__main__")
+    code = (
+        f"import importlib\n"
+        f"for name in {modules!r}:\n"
+        f"    importlib.import_module(name)\n"
+        f"from rhtn.worlds.registry import WORLDS\n"
+        f"from rhtn.worlds.variants import VARIANTS\n"
+        f"print(WORLDS._entries is None, VARIANTS._entries is None)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env={"PYTHONPATH": str(SRC), "PATH": ""}).stdout
+    assert out.split() == ["True", "True"]

@@ -6,7 +6,8 @@ swapped for a small one so the test takes a second, and the command's wiring is 
 
 from rhtn.cli import main
 from rhtn.lab import grid as grid_module
-from rhtn.lab.grid import PAPER_AGENTS, Grid
+from rhtn.lab.grid import Grid
+from rhtn.worlds.variants import PAPER_VARIANTS
 
 
 def test_reproduce_sweeps_the_paper_grid_then_writes_figures_and_report(
@@ -16,7 +17,7 @@ def test_reproduce_sweeps_the_paper_grid_then_writes_figures_and_report(
 
     def small_paper_grid(base_seed=0):
         asked.append(base_seed)
-        return Grid(("oreschu", "monster"), PAPER_AGENTS, (0.0, 0.25, 0.5), 2, base_seed)
+        return Grid(("oreschu", "monster"), PAPER_VARIANTS, (0.0, 0.25, 0.5), 2, base_seed)
 
     monkeypatch.setattr(grid_module, "paper_grid", small_paper_grid)
     out = tmp_path / "results"
@@ -41,7 +42,7 @@ def test_reproduce_sweeps_the_paper_grid_then_writes_figures_and_report(
 
 def test_reproduce_takes_readings_and_fewer_replicates(tmp_path, capsys, monkeypatch):
     def small_paper_grid(base_seed=0):
-        return Grid(("oreschu", "monster"), PAPER_AGENTS, (0.0, 0.5), 1, base_seed)
+        return Grid(("oreschu", "monster"), PAPER_VARIANTS, (0.0, 0.5), 1, base_seed)
 
     monkeypatch.setattr(grid_module, "paper_grid", small_paper_grid)
     out = tmp_path / "results"
@@ -60,7 +61,7 @@ def test_reproduce_extended_adds_the_arms_beyond_the_paper_to_the_report(
     from rhtn.lab import extended
 
     def small_paper_grid(base_seed=0):
-        return Grid(("oreschu", "monster"), PAPER_AGENTS, (0.0, 0.5), 2, base_seed)
+        return Grid(("oreschu", "monster"), PAPER_VARIANTS, (0.0, 0.5), 2, base_seed)
 
     def small_arm_grid(arm, base_seed=0):
         return Grid(("oreschu", "monster"), arm.agents, (0.0, 0.5), 2, base_seed)

@@ -4,12 +4,13 @@ draws no figure: it only reads the store back and rewrites the report."""
 from rhtn.cli import main
 from rhtn.lab import figures
 from rhtn.lab import grid as grid_module
-from rhtn.lab.grid import PAPER_AGENTS, Grid
+from rhtn.lab.grid import Grid
+from rhtn.worlds.variants import PAPER_VARIANTS
 
 
 def test_reproduce_again_runs_no_episode_and_draws_no_figure(tmp_path, capsys, monkeypatch):
     def small_paper_grid(base_seed=0):
-        return Grid(("oreschu", "monster"), PAPER_AGENTS, (0.0, 0.5), 2, base_seed)
+        return Grid(("oreschu", "monster"), PAPER_VARIANTS, (0.0, 0.5), 2, base_seed)
 
     monkeypatch.setattr(grid_module, "paper_grid", small_paper_grid)
     out = tmp_path / "results"

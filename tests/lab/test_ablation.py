@@ -8,14 +8,15 @@ from rhtn.cli import main
 from rhtn.lab import ablation
 from rhtn.lab.ablation import ablation_arms, read_table, run_ablation, write_ablation
 from rhtn.lab.claims import CLAIMS, HOLDS, check_claims
-from rhtn.lab.grid import PAPER_AGENTS, Grid
+from rhtn.lab.grid import Grid
 from rhtn.lab.replicates import replicate_dir
 from rhtn.lab.report import load_cells
 from rhtn.lab.store import ResultsStore
+from rhtn.worlds.variants import PAPER_VARIANTS
 
 
 def tiny(worlds, seed):
-    return Grid(worlds, PAPER_AGENTS, (0.0, 0.5), 2, seed)
+    return Grid(worlds, PAPER_VARIANTS, (0.0, 0.5), 2, seed)
 
 
 def test_the_arms_are_the_defaults_every_other_value_and_spec_v1():

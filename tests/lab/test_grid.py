@@ -4,7 +4,6 @@ import pytest
 
 from rhtn.errors import ConfigError
 from rhtn.lab.grid import (
-    PAPER_AGENTS,
     Grid,
     p_key,
     paper_grid,
@@ -13,6 +12,7 @@ from rhtn.lab.grid import (
     parse_worlds,
     world_seed,
 )
+from rhtn.worlds.variants import PAPER_VARIANTS
 
 
 def test_range_includes_both_ends_and_has_no_float_drift():
@@ -71,7 +71,7 @@ def test_bad_p_is_refused_with_a_message_naming_the_problem(text, message):
 
 def test_agents_are_parsed_in_order_without_duplicates():
     assert parse_agents("adaptive, Compliant,adaptive") == ("adaptive", "compliant")
-    assert parse_agents("compliant,nonadaptive,adaptive") == PAPER_AGENTS
+    assert parse_agents("compliant,nonadaptive,adaptive") == PAPER_VARIANTS
 
 
 def test_unknown_agent_is_refused_naming_it_and_the_choices():
@@ -88,7 +88,7 @@ def test_worlds_all_and_unknown():
 
 
 def test_world_seed_is_shared_by_all_agents_and_probabilities():
-    grid = Grid(("oreschu", "monster"), PAPER_AGENTS, (0.0, 0.25, 0.5), 4, base_seed=7)
+    grid = Grid(("oreschu", "monster"), PAPER_VARIANTS, (0.0, 0.25, 0.5), 4, base_seed=7)
     seeds = {}
     for spec in grid.specs():
         seeds.setdefault((spec.world, spec.episode), set()).add(spec.seed)
@@ -111,7 +111,7 @@ def test_world_seed_is_pinned_across_versions():
 
 def test_a_wider_grid_reuses_the_seeds_of_the_narrower_one():
     narrow = {s.key: s.seed for s in Grid(("oreschu",), ("adaptive",), (0.1,), 3).specs()}
-    wide = {s.key: s.seed for s in Grid(("oreschu",), PAPER_AGENTS, (0.0, 0.1), 10).specs()}
+    wide = {s.key: s.seed for s in Grid(("oreschu",), PAPER_VARIANTS, (0.0, 0.1), 10).specs()}
     assert all(wide[key] == seed for key, seed in narrow.items())
 
 

@@ -6,7 +6,7 @@ import pytest
 
 from rhtn.errors import ConfigError
 from rhtn.lab.claims import CLAIMS, FAILS, HOLDS, UNTESTED, Verdict, check_claims
-from rhtn.lab.grid import PAPER_AGENTS, Grid
+from rhtn.lab.grid import Grid
 from rhtn.lab.replicates import (
     found_replicates,
     replicate_dir,
@@ -16,6 +16,7 @@ from rhtn.lab.replicates import (
     tally,
 )
 from rhtn.lab.report import load_cells, write_report
+from rhtn.worlds.variants import PAPER_VARIANTS
 
 
 def test_the_rule_is_four_fifths_rounded_up():
@@ -43,7 +44,7 @@ def test_a_tally_counts_by_hand():
 
 
 def tiny(seed):
-    return Grid(("oreschu", "monster"), PAPER_AGENTS, (0.0, 0.5), 3, seed)
+    return Grid(("oreschu", "monster"), PAPER_VARIANTS, (0.0, 0.5), 3, seed)
 
 
 def test_replicates_run_on_their_own_seeds_and_the_report_counts_each(tmp_path):

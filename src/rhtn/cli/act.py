@@ -21,20 +21,20 @@ from rhtn.errors import ConfigError, RhtnError
 
 HELP = "Run an agent online on an HDDL problem with directives and events; print its decisions."
 
-AGENTS = ("compliant", "nonadaptive", "adaptive")
-
 SHOWN = ("abandoned", "failed")
 """Decision statuses printed even without a refusal: the ones that drop a task."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Declare ``rhtn act``'s arguments."""
+    """Declare ``rhtn act``'s arguments; ``--agent`` takes the paper's variants."""
+    from rhtn.worlds.variants import DEFAULT_VARIANT, PAPER_VARIANTS
+
     parser.add_argument("domain", metavar="DOMAIN", help="the HDDL domain file")
     parser.add_argument("problem", metavar="PROBLEM", help="the HDDL problem file")
     parser.add_argument("--directives", metavar="FILE", help="the directives file (the set D)")
     parser.add_argument("--events", metavar="FILE", help="the events file (how the world moves)")
-    parser.add_argument("--agent", default="adaptive", choices=AGENTS,
-                        help="the agent variant (default adaptive)")
+    parser.add_argument("--agent", default=DEFAULT_VARIANT, choices=PAPER_VARIANTS,
+                        help=f"the agent variant (default {DEFAULT_VARIANT})")
     parser.add_argument("--lookahead", type=int, default=1, metavar="N",
                         help="how many actions ahead the agent checks and repairs (default 1)")
     parser.add_argument("--seed", type=int, default=0, help="seeds the events (default 0)")
@@ -50,8 +50,8 @@ def main(args: argparse.Namespace) -> int:
     """Load the world, run the episode, print the sentences and the measures."""
     from rhtn.hddl.online import MEASURES, OnlineEpisode
     from rhtn.hddl.world import load_world
-    from rhtn.rebel.policies import policy_named
     from rhtn.rebel.trace import TraceWriter
+    from rhtn.worlds.variants import variant_named
 
     if args.lookahead < 1:
         raise ConfigError(f"--lookahead must be a whole number >= 1, not {args.lookahead}")
@@ -62,7 +62,7 @@ def main(args: argparse.Namespace) -> int:
     if args.seed < 0:
         raise ConfigError(f"--seed must be >= 0, not {args.seed}")
     world = load_world(args.domain, args.problem, args.directives, args.events)
-    episode = OnlineEpisode(world, policy_named(args.agent), lookahead=args.lookahead,
+    episode = OnlineEpisode(world, variant_named(args.agent).policy(), lookahead=args.lookahead,
                             seed=args.seed, max_ticks=args.max_ticks)
     fmt = world.domain.format_task
     writer = None

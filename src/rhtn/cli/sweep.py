@@ -87,9 +87,8 @@ def set_overrides(worlds: tuple[str, ...], items: list[str]) -> dict[str, dict[s
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``rhtn sweep``: the worlds and variants named are the registries'."""
-    from rhtn.lab.grid import PAPER_AGENTS
     from rhtn.worlds.registry import WORLDS
-    from rhtn.worlds.variants import VARIANTS
+    from rhtn.worlds.variants import PAPER_VARIANTS, VARIANTS
 
     parser.add_argument(
         "--world",
@@ -102,7 +101,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--agents",
-        default=",".join(PAPER_AGENTS),
+        default=",".join(PAPER_VARIANTS),
         help=f"comma-separated agent variants: {', '.join(VARIANTS)} (default: the paper's "
         f"three)",
     )

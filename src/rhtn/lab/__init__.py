@@ -8,7 +8,6 @@ imported only inside the functions that need them.
 """
 
 from rhtn.lab.grid import (
-    PAPER_AGENTS,
     PAPER_EPISODES,
     PAPER_PROBABILITIES,
     EpisodeSpec,
@@ -23,7 +22,6 @@ from rhtn.lab.grid import (
 from rhtn.lab.stats import Summary, mean_ci, t_quantile
 
 __all__ = [
-    "PAPER_AGENTS",
     "PAPER_EPISODES",
     "PAPER_PROBABILITIES",
     "EpisodeSpec",

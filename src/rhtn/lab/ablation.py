@@ -24,10 +24,11 @@ from pathlib import Path
 from typing import Any
 
 from rhtn.lab.claims import CLAIMS, Claim
-from rhtn.lab.grid import PAPER_AGENTS, PAPER_EPISODES, PAPER_PROBABILITIES, Grid
+from rhtn.lab.grid import PAPER_EPISODES, PAPER_PROBABILITIES, Grid
 from rhtn.lab.measures import measures_of, world_title
 from rhtn.lab.replicates import Tally, replicate_dir, replicate_verdicts, reproduced_at, tally
-from rhtn.worlds.registry import PAPER_WORLDS
+from rhtn.worlds.registry import PAPER_WORLDS, WORLDS
+from rhtn.worlds.variants import PAPER_VARIANTS
 
 ABLATION_FILE = "ABLATION.md"
 CSV_FILE = "ablation.csv"
@@ -93,7 +94,7 @@ def ablation_arms(worlds: Sequence[str] = PAPER_WORLDS) -> list[Arm]:
 
 def paper_world_grid(worlds: tuple[str, ...], base_seed: int) -> Grid:
     """The paper's grid (three agents, 11 p, 100 episodes) on ``worlds``."""
-    return Grid(worlds, PAPER_AGENTS, PAPER_PROBABILITIES, PAPER_EPISODES, base_seed)
+    return Grid(worlds, PAPER_VARIANTS, PAPER_PROBABILITIES, PAPER_EPISODES, base_seed)
 
 
 def run_ablation(
@@ -200,7 +201,7 @@ def arm_result(
 
 def measure_keys(worlds: Sequence[str] = PAPER_WORLDS) -> list[tuple[str, str, str]]:
     """Every (world, measure, agent) of the paper's worlds and agents, in figure order."""
-    return [(w, m, a) for w in worlds for m in measures_of(w) for a in PAPER_AGENTS]
+    return [(w, m, a) for w in worlds for m in measures_of(w) for a in PAPER_VARIANTS]
 
 
 def write_csv(results: Sequence[ArmResult], path: str | Path) -> Path:
@@ -225,11 +226,24 @@ def write_csv(results: Sequence[ArmResult], path: str | Path) -> Path:
     return path
 
 
+def _initial(world: str) -> str:
+    """A world's initial in the heat map: its title's first letter (O-RESCHU: ``O``)."""
+    return world_title(world)[0]
+
+
 def short_claim(claim: Claim) -> str:
     """A claim's column title: ``O goals A`` (world, measure, agent initials)."""
-    world = "O" if claim.world == "oreschu" else "M"
-    measure = {"discrepancies": "D-disc", "penalty": "penalty"}.get(claim.measure, claim.measure)
-    return f"{world} {measure} {claim.agent[0].upper()}"
+    info = WORLDS.get(claim.world)
+    measure = claim.measure if info is None else info.measure(claim.measure).abbreviation
+    return f"{_initial(claim.world)} {measure} {claim.agent[0].upper()}"
+
+
+def _key_of_initials(claims: Sequence[Claim]) -> str:
+    """What the initials stand for: ``O = O-RESCHU, M = MONSTER, C/N/A = agent``."""
+    worlds = dict.fromkeys(c.world for c in claims)
+    agents = dict.fromkeys(c.agent for c in claims)
+    named = [f"{_initial(w)} = {world_title(w)}" for w in worlds]
+    return ", ".join([*named, f"{'/'.join(a[0].upper() for a in agents)} = agent"])
 
 
 def plot_heat_map(results: Sequence[ArmResult], path: str | Path) -> Path:
@@ -263,7 +277,7 @@ def plot_heat_map(results: Sequence[ArmResult], path: str | Path) -> Path:
     axes.set_yticks(range(len(results)), [r.arm.name for r in results], fontsize=8)
     replicates = results[0].replicates if results else 0
     axes.set_title(f"Claims held per reading: k of {replicates} replicates (colour k / R); "
-                   f"O = O-RESCHU, M = MONSTER, C/N/A = agent")
+                   f"{_key_of_initials(CLAIMS)}")
     figure.colorbar(image, ax=axes, label="k / R", fraction=0.025)
     figure.tight_layout()
     figure.savefig(path)

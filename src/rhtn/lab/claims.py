@@ -29,10 +29,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
-from rhtn.lab.grid import PAPER_AGENTS
 from rhtn.lab.measures import world_title
 from rhtn.lab.stats import Cell, Summary, pooled_ci, slope_ci
+from rhtn.worlds.variants import PAPER_VARIANTS
 
 HOLDS = "holds"
 FAILS = "does not hold"
@@ -283,7 +284,7 @@ def _check_against_agents(
 ) -> _Outcome:
     mine = _pooled(series)
     if check.kind == "rank":
-        others = [a for a in PAPER_AGENTS if a != claim.agent]
+        others = [a for a in PAPER_VARIANTS if a != claim.agent]
     else:
         others = [check.other]
     missing = [a for a in others if a not in world_cells]
@@ -345,30 +346,34 @@ def _check_against_agents(
 
 Series = dict[str, dict[str, dict[float, Summary]]]  # measure -> agent -> p -> summary
 
-#: Each O-RESCHU agent's points at the start (docs/worlds.md).
-_ENERGY = 38
-_AGENTS_PER_EPISODE = 5
 
+def _cause_adaptive_goals(world: Series, failing: tuple[float, ...], claim: Claim) -> str | None:
+    """Adaptive reaching fewer goals with static red zones: one-step repairs that loop.
 
-def _cause_adaptive_goals(world: Series, failing: tuple[float, ...]) -> str | None:
-    """Adaptive reaching fewer goals with static red zones: one-step repairs that loop."""
+    The agents and their points at the start are the world's defaults (docs/worlds.md:
+    5 UAVs of 38 points), read from its configuration class.
+    """
+    from rhtn.worlds.registry import world_named
+
+    defaults: Any = world_named(claim.world).config()  # the world's own config class
+    energy, agents = defaults.energy, defaults.agents
     goals, penalty = (
-        world.get("goals", {}).get("adaptive"),
-        world.get("penalty", {}).get("adaptive"),
+        world.get("goals", {}).get(claim.agent),
+        world.get("penalty", {}).get(claim.agent),
     )
     if not goals or not penalty or len(goals) < 2:
         return None
     low_p, high_p = min(goals), max(goals)
-    lost = _AGENTS_PER_EPISODE - goals[low_p].mean
+    lost = agents - goals[low_p].mean
     # Premise: goals rise with p, and at the lowest p the agents that fail have spent
     # their points (an Adaptive agent never enters red, so points spent = steps walked).
-    if not (goals[low_p].mean < goals[high_p].mean and penalty[low_p].mean >= _ENERGY * lost):
+    if not (goals[low_p].mean < goals[high_p].mean and penalty[low_p].mean >= energy * lost):
         return None
     return (
         f"the repair of docs/worlds.md replaces a blocked step by the single safe move "
         f"closest to the goal, and in front of a red zone that never moves (p = "
-        f"{_fmt(low_p)}) this sends an agent back and forth until its {_ENERGY} points run "
-        f"out ({_fmt(lost)} of 5 agents an episode fail to arrive, having spent their "
+        f"{_fmt(low_p)}) this sends an agent back and forth until its {energy} points run "
+        f"out ({_fmt(lost)} of {agents} agents an episode fail to arrive, having spent their "
         f"points), while "
         f"respawning zones break those loops, so the goals climb to "
         f"{_fmt(goals[high_p].mean)} at p = {_fmt(high_p)} instead of staying at 4-4.5"
@@ -406,7 +411,7 @@ def _level_against_band(
 
 
 _CAUSES = {
-    "oreschu.goals.adaptive": lambda world, failing, claim: _cause_adaptive_goals(world, failing),
+    "oreschu.goals.adaptive": _cause_adaptive_goals,
 }
 
 

@@ -4,15 +4,15 @@
 :data:`ARMS` on the paper's grid (both worlds, p = 0, 0.05, ..., 0.5, 100 episodes each,
 the same world seeds as the paper's agents):
 
-- ``base``: the five variants (:data:`rhtn.worlds.variants.VARIANTS`) in the paper's
-  worlds;
+- ``base``: every variant (:data:`rhtn.worlds.variants.VARIANTS`, plugins' included) in
+  the paper's worlds;
 - ``lookahead-3``: the careful variants looking three actions ahead;
-- ``wind-0.1``: the five variants with wind q = 0.1 (:mod:`rhtn.worlds.wind`).
+- ``wind-0.1``: every variant with wind q = 0.1 (:mod:`rhtn.worlds.wind`).
 
 Each arm is an ordinary results directory, ``DIR/extended/<arm>/results.sqlite``: one
 configuration per world, its hash covering the world's settings and the agents'
 options, so rows of different options can never be mixed. The report compares, episode
-by episode (same world seed, same p), every variant of the base arm with Adaptive, and
+by episode (same world seed, same p), every variant of the base arm with the paper's Adaptive, and
 every variant of another arm with itself in the base arm: the paired difference and its
 95% Student-t interval.
 
@@ -37,8 +37,8 @@ from rhtn.lab.grid import PAPER_EPISODES, PAPER_PROBABILITIES, Grid, world_seed
 from rhtn.lab.measures import measure_label, measures_of, world_title
 from rhtn.lab.stats import Cell, Summary, mean_ci, summarise
 from rhtn.lab.store import ResultsStore
-from rhtn.worlds.registry import PAPER_WORLDS
-from rhtn.worlds.variants import CAREFUL, VARIANTS
+from rhtn.worlds.registry import PAPER_WORLDS, WORLDS
+from rhtn.worlds.variants import ADAPTIVE, ADAPTIVE_PLAN, EXTENDED, VARIANTS, careful_variants
 
 #: The folder of the extended results inside a results directory.
 EXTENDED_DIR = "extended"
@@ -47,8 +47,10 @@ TIMING_FILE = "timing.json"
 #: Episodes per p (and per arm, world and variant) of the timed pass.
 TIMED_EPISODES = 10
 
-_ALL: tuple[str, ...] = tuple(VARIANTS)
-_CAREFUL: tuple[str, ...] = CAREFUL
+#: The variant every other of the base arm is compared with.
+REFERENCE = ADAPTIVE.name
+#: The variant the expectations are about, and what it is expected to beat.
+CHALLENGER = ADAPTIVE_PLAN.name
 
 
 @dataclass(frozen=True)
@@ -58,16 +60,27 @@ class Arm:
     Attributes:
         label: the arm's folder name under ``DIR/extended``.
         title: how the report names it.
-        agents: the variants it runs.
+        chosen: the variants it runs; None (default) for every registered variant, or
+            every careful one with ``careful_only``, read from the registry when asked
+            (:attr:`agents`), so that defining the arms loads no plugin.
         lookahead: the agents' lookahead.
         wind: the worlds' wind.
+        careful_only: with ``chosen`` None, only the variants that heed directives.
     """
 
     label: str
     title: str
-    agents: tuple[str, ...]
+    chosen: tuple[str, ...] | None = None
     lookahead: int = 1
     wind: float = 0.0
+    careful_only: bool = False
+
+    @property
+    def agents(self) -> tuple[str, ...]:
+        """The variants it runs, in the registry's order."""
+        if self.chosen is not None:
+            return self.chosen
+        return careful_variants() if self.careful_only else tuple(VARIANTS)
 
     def overrides(self) -> dict[str, Any]:
         """The episode keywords of this arm (none at the paper's values)."""
@@ -81,9 +94,9 @@ class Arm:
 
 #: The arms, in the order the report shows them; ``base`` first (the others compare to it).
 ARMS: tuple[Arm, ...] = (
-    Arm("base", "the paper's worlds", _ALL),
-    Arm("lookahead-3", "lookahead 3", _CAREFUL, lookahead=3),
-    Arm("wind-0.1", "wind q = 0.1", _ALL, wind=0.1),
+    Arm("base", "the paper's worlds"),
+    Arm("lookahead-3", "lookahead 3", lookahead=3, careful_only=True),
+    Arm("wind-0.1", "wind q = 0.1", wind=0.1),
 )
 
 
@@ -218,6 +231,13 @@ def _select(rows: Sequence[dict], world: str, agent: str) -> list[dict]:
     return [r for r in rows if r["world"] == world and r["agent"] == agent]
 
 
+def _worlds(found: Mapping[str, list[dict]]) -> list[str]:
+    """The worlds of the rows found, in the registry's order (the paper's first), then any other."""
+    present = {row["world"] for rows in found.values() for row in rows}
+    ordered = [world for world in WORLDS if world in present]
+    return ordered + sorted(present - set(ordered))
+
+
 def _timing(directory: Path) -> dict[str, Any]:
     path = directory / EXTENDED_DIR / TIMING_FILE
     if not path.exists():
@@ -248,7 +268,8 @@ def extended_section(
         "## Beyond the paper",
         "",
         "Written from `rhtn reproduce --extended`: the agent variants and options beyond the "
-        "paper (`adaptive-plan`, `adaptive-wait`, lookahead, wind) on the paper's grid, with "
+        f"paper ({', '.join(f'`{name}`' for name in EXTENDED)}, lookahead, wind) on the "
+        "paper's grid, with "
         "the paper's world seeds. Each cell: the mean over every p and episode [95% CI], "
         "then, in parentheses, the paired difference against the reference named in the "
         "row [95% CI], episode by episode (same world seed, same p). In the base arm the "
@@ -259,7 +280,7 @@ def extended_section(
         "not in the stored rows, which must be identical on every backend.",
         "",
     ]
-    for world in PAPER_WORLDS:
+    for world in _worlds(found):
         measures = measures_of(world)
         lines.append(f"### {world_title(world)}")
         lines.append("")
@@ -275,21 +296,22 @@ def extended_section(
                 mine = _select(rows, world, agent)
                 if not mine:
                     continue
+                is_reference = arm.label == "base" and agent == REFERENCE
                 if arm.label == "base":
-                    against, reference = "adaptive", _select(base, world, "adaptive")
+                    against, reference = REFERENCE, _select(base, world, REFERENCE)
                 else:
                     against, reference = f"{agent}, base", _select(base, world, agent)
                 cells = []
                 for measure in measures:
                     values = [float(r[measure]) for r in mine if r.get(measure) is not None]
                     text = _format(mean_ci(values)) if values else "–"
-                    if reference and not (arm.label == "base" and agent == "adaptive"):
+                    if reference and not is_reference:
                         text += f" ({_format(_paired(mine, reference, measure), signed=True)})"
                     cells.append(text)
                 us = timing.get(arm.label, {}).get(world, {}).get(agent, {}).get(
                     "us_per_decision")
                 cells.append("–" if us is None else f"{us:.0f}")
-                shown_against = "–" if arm.label == "base" and agent == "adaptive" else against
+                shown_against = "–" if is_reference else against
                 lines.append(f"| {by_label[arm.label].title} | {agent} | "
                              + " | ".join(cells) + f" | {shown_against} |")
         lines.append("")
@@ -321,23 +343,23 @@ def _expectations(found: Mapping[str, list[dict]]) -> list[str]:
     if not base:
         return []
     lines = ["### Expectations", "",
-             "Stated before measuring: `adaptive-plan` reaches more goals at lower "
+             f"Stated before measuring: `{CHALLENGER}` reaches more goals at lower "
              "penalty than greedy Adaptive, with zero D-discrepancies; and every careful "
              "variant incurs no D-discrepancy, under wind too. Rule: \"more\" and \"lower\" "
              "hold when the paired 95% interval of the difference lies entirely on that side "
              "of zero, do not hold when it lies entirely on the other side, and are not "
              "shown otherwise; \"zero\" holds when no episode has any.", "",
              "| world | expectation | measured | verdict |", "| --- | --- | --- | --- |"]
-    for world in PAPER_WORLDS:
-        plan = _select(base, world, "adaptive-plan")
-        greedy = _select(base, world, "adaptive")
-        if not plan or not greedy:
+    for world in _worlds(found):
+        plan = _select(base, world, CHALLENGER)
+        greedy = _select(base, world, REFERENCE)
+        info = WORLDS.get(world)
+        if not plan or not greedy or info is None:
             continue
-        checks = [("goals", +1, "more goals than adaptive")]
-        if world == "oreschu":
-            checks.append(("penalty", -1, "lower penalty than adaptive"))
-        else:
-            checks.append(("gold", +1, "more gold than adaptive"))
+        # Every score of the world, in its order (the paper's: goals and penalty, goals
+        # and gold), as fixed by the registry before any result existed.
+        checks = [(m.key, m.score, f"{'more' if m.score > 0 else 'lower'} {m.key} than "
+                   f"{REFERENCE}") for m in info.measures if m.score]
         for measure, side, words in checks:
             diff = _paired(plan, greedy, measure)
             assert diff is not None
@@ -351,12 +373,12 @@ def _expectations(found: Mapping[str, list[dict]]) -> list[str]:
                 part = _paired([r for r in plan if keep(r)], greedy, measure)
                 if part is not None:
                     split.append(f"{name}: {_format(part, signed=True)}")
-            lines.append(f"| {world_title(world)} | adaptive-plan: {words} | Δ "
+            lines.append(f"| {world_title(world)} | {CHALLENGER}: {words} | Δ "
                          f"{_format(diff, signed=True)}; {'; '.join(split)} | {verdict} |")
         episodes = 0
         offenders = []
         for label, rows in found.items():
-            for agent in _CAREFUL:
+            for agent in careful_variants():
                 mine = _select(rows, world, agent)
                 episodes += len(mine)
                 total = sum(int(r["discrepancies"]) for r in mine)
@@ -376,9 +398,9 @@ def _wind_sentences(found: Mapping[str, list[dict]]) -> list[str]:
     if not base or not windy:
         return []
     lines = ["### What wind does", ""]
-    for world in PAPER_WORLDS:
+    for world in _worlds(found):
         measures = measures_of(world)
-        for agent in _ALL:
+        for agent in VARIANTS:
             mine, reference = _select(windy, world, agent), _select(base, world, agent)
             if not mine or not reference:
                 continue

@@ -24,9 +24,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from rhtn.lab.grid import PAPER_AGENTS
 from rhtn.lab.measures import measure_label, measures_of, world_title
 from rhtn.lab.stats import Cell
+from rhtn.worlds.variants import PAPER_VARIANTS
 
 if TYPE_CHECKING:
     from rhtn.worlds.variants import Drawing
@@ -67,7 +67,7 @@ def _drawing(agent: str) -> Drawing:
 
 def _agent_order(agents: set[str]) -> list[str]:
     """The paper's agents in the paper's order, then any other agent by name."""
-    return [a for a in PAPER_AGENTS if a in agents] + sorted(agents - set(PAPER_AGENTS))
+    return [a for a in PAPER_VARIANTS if a in agents] + sorted(agents - set(PAPER_VARIANTS))
 
 
 def plot_figures(

@@ -22,10 +22,7 @@ from decimal import Decimal, InvalidOperation
 
 from rhtn.errors import ConfigError
 from rhtn.limits import MAX_SWEEP_EPISODES
-from rhtn.rebel.policies import PAPER_POLICIES
 
-#: The agent variants of the paper, in the order the figures list them.
-PAPER_AGENTS: tuple[str, ...] = tuple(policy.name for policy in PAPER_POLICIES)
 #: The respawn probabilities of the paper: 0, 0.05, ..., 0.5.
 PAPER_PROBABILITIES: tuple[float, ...] = tuple(float(Decimal(i) / 20) for i in range(11))
 #: Episodes per (world, agent, p) in the paper.
@@ -234,6 +231,8 @@ class Grid:
 
 def paper_grid(base_seed: int = 0) -> Grid:
     """The paper's experiment: both worlds, three agents, 11 probabilities, 100 episodes."""
-    from rhtn.worlds.registry import PAPER_WORLDS  # lazily: the store imports this module
+    # Lazily: the store imports this module, and stays below the worlds.
+    from rhtn.worlds.registry import PAPER_WORLDS
+    from rhtn.worlds.variants import PAPER_VARIANTS
 
-    return Grid(PAPER_WORLDS, PAPER_AGENTS, PAPER_PROBABILITIES, PAPER_EPISODES, base_seed)
+    return Grid(PAPER_WORLDS, PAPER_VARIANTS, PAPER_PROBABILITIES, PAPER_EPISODES, base_seed)

@@ -35,7 +35,7 @@ from pathlib import Path
 from typing import Any
 
 from rhtn.errors import ConfigError
-from rhtn.lab.grid import PAPER_AGENTS
+from rhtn.worlds.variants import PAPER_VARIANTS, variant_named
 
 HDDL_WORLD = "hddl"
 """The world's name in ``--world``, the results store and the figures."""
@@ -46,7 +46,7 @@ FILES: tuple[str, ...] = ("domain", "problem", "directives", "events")
 DEFAULTS: dict[str, int] = {"max_ticks": 1000, "lookahead": 1}
 """The whole-number settings and their defaults."""
 
-AGENTS: tuple[str, ...] = PAPER_AGENTS
+AGENTS: tuple[str, ...] = PAPER_VARIANTS
 """The agent variants an HDDL world runs: the paper's three."""
 
 #: Raised when what an HDDL episode means changes, so old results are never mixed in.
@@ -200,7 +200,6 @@ def run_hddl_episode(
             whose content changed since the sweep began.
     """
     from rhtn.hddl.online import OnlineEpisode
-    from rhtn.rebel.policies import policy_named
 
     if world != HDDL_WORLD:
         raise ConfigError(f"run_hddl_episode runs the {HDDL_WORLD} world, not {world!r}")
@@ -209,7 +208,7 @@ def run_hddl_episode(
                           f"not {agent!r}")
     base = _load(tuple(settings.get(name) for name in FILES),
                  tuple(sorted(settings["sha256"].items())))
-    episode = OnlineEpisode(_with_p(base, p), policy_named(agent),
+    episode = OnlineEpisode(_with_p(base, p), variant_named(agent).policy(),
                             lookahead=settings["lookahead"], seed=seed,
                             max_ticks=settings["max_ticks"])
     for _ in episode.run():

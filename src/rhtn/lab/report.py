@@ -19,11 +19,11 @@ from rhtn.lab.ablation import misses_section
 from rhtn.lab.cells import load_cells
 from rhtn.lab.claims import CLAIMS, FAILS, HOLDS, UNTESTED, Verdict, check_claims
 from rhtn.lab.figures import FIGURES_DIR, figure_name, plot_figures
-from rhtn.lab.grid import PAPER_AGENTS
 from rhtn.lab.measures import measure_label, measures_of, world_title
 from rhtn.lab.replicates import Tally, replicate_verdicts, reproduced_at, tally
 from rhtn.lab.stats import Cell
 from rhtn.lab.store import RESULTS_FILE
+from rhtn.worlds.variants import PAPER_VARIANTS
 
 #: The columns of ``summary.csv``, in order.
 SUMMARY_COLUMNS: tuple[str, ...] = (
@@ -106,7 +106,7 @@ def _cell_text(cell: Cell | None) -> str:
 
 def _agents(cells: Sequence[Cell]) -> list[str]:
     present = {c.agent for c in cells}
-    return [a for a in PAPER_AGENTS if a in present] + sorted(present - set(PAPER_AGENTS))
+    return [a for a in PAPER_VARIANTS if a in present] + sorted(present - set(PAPER_VARIANTS))
 
 
 def _results_tables(cells: Sequence[Cell]) -> list[str]:

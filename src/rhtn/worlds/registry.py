@@ -34,11 +34,27 @@ class Measure:
             the world's default configuration (``"goals achieved per episode (of {bound})"``).
         bound: the greatest value it can take in an episode of a configuration, for
             ``rhtn run``'s table (``"goals 4 of 5"``); None when it has none.
+        score: how it scores an agent that does its job: +1 when more is better
+            (goals), -1 when less is (penalty points), 0 when it is no score but a count
+            of failures a careful variant never has (D-discrepancies, deaths). The
+            extended report expects ``adaptive-plan`` to beat Adaptive on every score.
+        short: its name in narrow table columns (default: its key).
     """
 
     key: str
     label: str
     bound: Callable[[Any], int] | None = None
+    score: int = 0
+    short: str = ""
+
+    def __post_init__(self) -> None:
+        if self.score not in (-1, 0, 1):
+            raise ConfigError(f"measure {self.key}: score must be +1, -1 or 0, not {self.score!r}")
+
+    @property
+    def abbreviation(self) -> str:
+        """Its name in narrow table columns: :attr:`short`, or its key."""
+        return self.short or self.key
 
     def bound_of(self, config: Any) -> int | None:
         """The measure's bound under ``config``, or None."""
@@ -191,15 +207,16 @@ class WorldInfo:
 HAZARD_DRAWINGS: tuple[str, ...] = ("zone", "monster")
 """How pictures may draw a world's hazards (:attr:`WorldInfo.hazard_drawing`)."""
 
-_DISCREPANCIES = Measure("discrepancies", "D-discrepancies per episode")
+_DISCREPANCIES = Measure("discrepancies", "D-discrepancies per episode", short="D-disc")
 
 ORESCHU = WorldInfo(
     simulator=Oreschu,
     title="O-RESCHU",
     domain=oreschu_domain,
     measures=(
-        Measure("goals", "goals achieved per episode (of {bound})", lambda c: c.agents),
-        Measure("penalty", "penalty points per episode"),
+        Measure("goals", "goals achieved per episode (of {bound})", lambda c: c.agents,
+                score=+1),
+        Measure("penalty", "penalty points per episode", score=-1),
         _DISCREPANCIES,
     ),
     goal_kind="destinations",
@@ -215,9 +232,10 @@ MONSTER = WorldInfo(
     title="MONSTER",
     domain=monster_domain,
     measures=(
-        Measure("goals", "goals achieved per episode (of {bound})", lambda c: c.goals),
+        Measure("goals", "goals achieved per episode (of {bound})", lambda c: c.goals,
+                score=+1),
         Measure("gold", "gold collected per episode (of {bound})",
-                lambda c: c.gold_cells * c.coins),
+                lambda c: c.gold_cells * c.coins, score=+1),
         Measure("deaths", "NPC deaths per episode", lambda c: 1),
         _DISCREPANCIES,
     ),

@@ -108,26 +108,49 @@ _PAPER_DRAWINGS: dict[str, Drawing] = {
     "adaptive": Drawing("#2ca02c", "^"),
 }
 
-BUILTIN_VARIANTS: tuple[Variant, ...] = (
-    *(Variant(p.name, p, paper=True, summary=_first_line(p), drawing=_PAPER_DRAWINGS[p.name])
-      for p in PAPER_POLICIES),
-    Variant("adaptive-plan", Adaptive, PlanRepair(),
-            summary="repairs with the first step of a shortest safe path",
-            drawing=Drawing("#1f77b4", "D")),
-    Variant("adaptive-wait", Adaptive, WaitRepair(),
-            summary="adaptive-plan that waits beside a covered goal, for at most patience ticks",
-            drawing=Drawing("#9467bd", "v")),
+PAPER: tuple[Variant, ...] = tuple(
+    Variant(p.name, p, paper=True, summary=_first_line(p), drawing=_PAPER_DRAWINGS[p.name])
+    for p in PAPER_POLICIES
 )
+"""The paper's three variants (Compliant, Nonadaptive, Adaptive), in the paper's order."""
+
+ADAPTIVE: Variant = next(v for v in PAPER if v.policy is Adaptive)
+"""The paper's Adaptive: the variant the others are compared with."""
+
+ADAPTIVE_PLAN = Variant("adaptive-plan", Adaptive, PlanRepair(),
+                        summary="repairs with the first step of a shortest safe path",
+                        drawing=Drawing("#1f77b4", "D"))
+"""Adaptive repairing with the first step of a shortest safe path."""
+
+ADAPTIVE_WAIT = Variant(
+    "adaptive-wait", Adaptive, WaitRepair(),
+    summary="adaptive-plan that waits beside a covered goal, for at most patience ticks",
+    drawing=Drawing("#9467bd", "v"))
+"""``adaptive-plan`` that waits beside a covered goal, for at most ``patience`` ticks."""
+
+BUILTIN_VARIANTS: tuple[Variant, ...] = (*PAPER, ADAPTIVE_PLAN, ADAPTIVE_WAIT)
 """rhtn's own variants, in the order tables and figures list them."""
 
 VARIANTS: Registry[Variant] = Registry("agent", "rhtn.variants", Variant, BUILTIN_VARIANTS)
 """Read-only: variant name -> :class:`Variant`, rhtn's own first, then the plugins'."""
+
+PAPER_VARIANTS: tuple[str, ...] = tuple(v.name for v in BUILTIN_VARIANTS if v.paper)
+"""The names of the paper's variants (:attr:`Variant.paper`), in the paper's order: the
+agents of the paper's grid, its claims and its figures."""
+
+DEFAULT_VARIANT: str = ADAPTIVE.name
+"""The variant a command runs when none is named: the paper's Adaptive."""
 
 EXTENDED: tuple[str, ...] = tuple(v.name for v in BUILTIN_VARIANTS if not v.paper)
 """rhtn's own variants beyond the paper."""
 
 CAREFUL: tuple[str, ...] = tuple(v.name for v in BUILTIN_VARIANTS if v.careful)
 """rhtn's own variants that heed directives: under wind too, they incur no D-discrepancy."""
+
+
+def careful_variants() -> tuple[str, ...]:
+    """Every registered variant that heeds directives, plugins' included (loads them)."""
+    return tuple(name for name, variant in VARIANTS.items() if variant.careful)
 
 
 def variant_named(name: object, *, patience: int | None = None) -> Variant:
