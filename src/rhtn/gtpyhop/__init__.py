@@ -3,8 +3,8 @@
 ``import rhtn.gtpyhop as gtpyhop`` and a GTPyhop domain written for GTPyhop runs as it
 is: ``Domain``, ``State``, ``Multigoal``, ``declare_actions`` and friends,
 ``find_plan``, ``run_lazy_lookahead``, ``gtpyhop.current_domain``,
-``gtpyhop.verbose``. Planning goes through rhtn's iterative search
-(:mod:`rhtn.htn.planner`) with GTPyhop 1.0's semantics: full backtracking, and an
+``gtpyhop.verbose``. Planning goes through rhtn's iterative search, specialised to
+GTPyhop domains (:mod:`rhtn.gtpyhop.search`), with GTPyhop 1.0's semantics: full backtracking, and an
 action that leaves the state unchanged stays in the plan. To run a module that says
 ``import gtpyhop`` without editing it, load it with :func:`import_unchanged`.
 

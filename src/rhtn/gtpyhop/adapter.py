@@ -194,7 +194,7 @@ def _task_method(fn: Callable[..., Any], task: str) -> Callable[..., Any]:
         subtasks = fn(state, *args)
         if subtasks is None or subtasks is False:
             return None
-        return _normalised(subtasks, fn, task)
+        return normalised(subtasks, fn, task)
 
     refine.__name__ = getattr(fn, "__name__", "method")
     return refine
@@ -223,7 +223,7 @@ def _unigoal_method(fn: Callable[..., Any], var: str, verify: bool) -> Callable[
         subgoals = fn(state, arg, value)
         if subgoals is None or subgoals is False:
             return None
-        subgoals = _normalised(subgoals, fn, var)
+        subgoals = normalised(subgoals, fn, var)
         if subgoals is None:
             return None
         if verify and not (subgoals and subgoals[-1] == (var, arg, value)):
@@ -241,7 +241,7 @@ def _multigoal_method(fn: Callable[..., Any], verify: bool) -> Callable[..., Any
         subgoals = fn(state, multigoal)
         if subgoals is None or subgoals is False:
             return None
-        subgoals = _normalised(subgoals, fn, "a multigoal")
+        subgoals = normalised(subgoals, fn, "a multigoal")
         if subgoals is None:
             return None
         if verify and not (subgoals and subgoals[-1] == (MULTIGOAL, multigoal)):
@@ -252,7 +252,7 @@ def _multigoal_method(fn: Callable[..., Any], verify: bool) -> Callable[..., Any
     return refine
 
 
-def _normalised(result: Any, fn: Callable[..., Any], task: str) -> list[Task] | None:
+def normalised(result: Any, fn: Callable[..., Any], task: str) -> list[Task] | None:
     """A method's result (not None/False) as a list of rhtn tasks, or None if it does not apply.
 
     The usual result, a list of tuples, is returned as it is (never mutated).

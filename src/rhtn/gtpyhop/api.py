@@ -22,7 +22,8 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from rhtn.errors import DomainError, RhtnError
-from rhtn.gtpyhop.adapter import compile_domain, format_item, signature, to_tasks
+from rhtn.gtpyhop import search
+from rhtn.gtpyhop.adapter import compile_domain, format_item, from_tasks, signature, to_tasks
 from rhtn.htn.domain import Domain as RhtnDomain
 from rhtn.htn.planner import TreeNode, decompose
 from rhtn.htn.planner import find_plan as rhtn_find_plan
@@ -105,6 +106,8 @@ class Domain:
         self._repair_effect: Callable[..., Any] | None = None
         # (verify, online, echo) -> (signature, compiled rhtn domain)
         self._compiled: dict[tuple[bool, bool, bool], tuple[tuple[Any, ...], RhtnDomain]] = {}
+        # verify -> (the signature of the compiled domain it goes with, search tables)
+        self._search_tables: dict[bool, tuple[tuple[Any, ...], search.Tables]] = {}
         with _registry_lock:
             _registry[:] = [ref for ref in _registry if ref() is not None]
             _registry.append(weakref.ref(self))
@@ -189,6 +192,17 @@ class Domain:
         self._compiled[key] = (current, domain)
         return domain
 
+    def _tables(self) -> search.Tables:
+        """The declarations as :mod:`rhtn.gtpyhop.search` reads them (after ``compiled``)."""
+        key = _settings.verify_goals
+        current = self._compiled[(key, False, False)][0]
+        cached = self._search_tables.get(key)
+        if cached is not None and cached[0] is current:
+            return cached[1]
+        tables = search.Tables(self, key)
+        self._search_tables[key] = (current, tables)
+        return tables
+
     def find_plan(
         self,
         state: Any,
@@ -201,8 +215,8 @@ class Domain:
 
         ``[]`` means there is nothing to do. GTPyhop 1.0's semantics: methods are tried
         in declaration order with full backtracking, and an action that leaves the state
-        unchanged stays in the plan. The search is rhtn's (:func:`rhtn.htn.find_plan`),
-        which does not recurse, so a method that recurses forever loops instead of
+        unchanged stays in the plan. The search is rhtn's loop specialised to GTPyhop
+        domains (:mod:`rhtn.gtpyhop.search`), which does not recurse, so a method that recurses forever loops instead of
         overflowing the stack: ``max_expansions`` or ``time_limit`` (seconds) bound the
         search and raise :class:`~rhtn.errors.BudgetExceeded` when they run out.
         """
@@ -223,9 +237,14 @@ class Domain:
                 for root in tree.roots:
                     _print_tree(root, 1)
         else:
-            plan = rhtn_find_plan(
-                rdomain, state, tasks, max_expansions=max_expansions, time_limit=time_limit
-            )
+            try:
+                plan = search.plan(self._tables(), state, from_tasks(tasks),
+                                   max_expansions, time_limit)
+            except search.Unusual:
+                # A malformed item or result: the compiled domain raises its own error.
+                plan = rhtn_find_plan(
+                    rdomain, state, tasks, max_expansions=max_expansions, time_limit=time_limit
+                )
         result: list[tuple[Any, ...]] | bool = False if plan is None else plan
         if level >= 1:
             print(f"FP> result = {result}\n")

@@ -1,0 +1,199 @@
+"""rhtn.gtpyhop's own search loop: the compiled domain's plans, budgets and errors, faster.
+
+``find_plan`` plans with :mod:`rhtn.gtpyhop.search`; the reference is rhtn's general loop
+on the compiled domain (:func:`rhtn.htn.planner.find_plan`), which GTPyhop 2.0.2's plans
+are checked against in ``test_examples.py``. An action is given the state itself instead
+of a copy only when :func:`rhtn.gtpyhop.states.unshared` proves that nobody else can see
+it; these tests pin both sides of that proof.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import random
+import weakref
+from typing import Any
+
+import pytest
+
+import rhtn.gtpyhop as gtpyhop
+from rhtn.errors import BudgetExceeded, DomainError
+from rhtn.gtpyhop import search
+from rhtn.gtpyhop.adapter import to_tasks
+from rhtn.gtpyhop.states import State, copy_state, unshared
+from rhtn.htn.planner import find_plan as general_find_plan
+
+
+def _general(domain: gtpyhop.Domain, state: Any, todo: list[Any], **budget: Any) -> Any:
+    return general_find_plan(domain.compiled(), state, to_tasks(todo, "test"), **budget)
+
+
+def move(s, who, to):
+    if s.loc[who] != to:
+        s.loc[who] = to
+        return s
+    return False
+
+
+# -- unshared: when an action may change the state itself -------------------------------
+
+
+def _fresh() -> State:
+    return copy_state(State("s", pos={"a": "table", "b": "a"}, cell={"u": (1, 2)}, n=3))
+
+
+def test_a_state_only_the_caller_holds_is_unshared():
+    state = _fresh()
+    assert unshared(state)
+
+
+def test_any_other_reference_to_the_state_or_a_part_of_it_makes_it_shared():
+    state = _fresh()
+    other = state
+    assert not unshared(state)
+    del other
+    part = state.pos
+    assert not unshared(state)
+    del part
+    attributes = vars(state)
+    assert not unshared(state)
+    del attributes
+    ref = weakref.ref(state)
+    assert not unshared(state)
+    del ref
+    assert unshared(state)
+
+
+@pytest.mark.parametrize("value", [[1, 2], {"x": [1]}, {"x": {"y": 1}}, {"x": ([1],)},
+                                   {"x": bytearray(b"ab")}, {1, 2}])
+def test_a_state_holding_anything_mutable_but_dicts_of_atoms_is_never_unshared(value):
+    state = _fresh()
+    state.extra = value
+    del value
+    assert not unshared(state)
+
+
+def test_an_action_gets_a_copy_of_any_state_that_a_method_or_action_kept(domain):
+    seen: list[State] = []
+
+    def step(s, who, to):
+        seen.append(s)  # keeps every state it is given: each must stay as it was
+        s.loc[who] = to
+        return s
+
+    def m_walk(s, who, *path):
+        return [("step", who, cell) for cell in path]
+
+    domain.declare_actions(step)
+    domain.declare_task_methods("walk", m_walk)
+    start = State("s", loc={"a": 0})
+    plan = gtpyhop.find_plan(start, [("walk", "a", 1, 2, 3)], domain=domain)
+    assert plan == [("step", "a", 1), ("step", "a", 2), ("step", "a", 3)]
+    assert [s.loc["a"] for s in seen] == [1, 2, 3]  # three distinct states
+    assert len({id(s) for s in seen}) == 3
+    assert start.loc == {"a": 0}
+
+
+def test_a_state_a_choice_point_keeps_is_copied_so_backtracking_sees_it_unchanged(domain):
+    def put(s, what):
+        s.items[what] = True
+        return s
+
+    def check_two(s):
+        return [] if len([k for k, v in s.items.items() if v]) == 2 else False
+
+    domain.declare_actions(put)
+    domain.declare_task_methods("fill", lambda s: [("put", "x"), ("put", "y"), ("check3",)],
+                                lambda s: [("put", "z"), ("check2",)])
+    domain.declare_task_methods("check3", lambda s: False)  # backtrack
+    domain.declare_task_methods("check2", check_two)
+    state = State("s", items={"w": True})
+    assert gtpyhop.find_plan(state, [("fill",)], domain=domain) == [("put", "z")]
+    assert state.items == {"w": True}
+
+
+# -- the same plans, budgets and errors as the compiled domain ---------------------------
+
+
+def _towers(blocks: list[int], rng: random.Random) -> dict[int, Any]:
+    stacks: list[list[int]] = []
+    for block in rng.sample(blocks, len(blocks)):
+        if not stacks or rng.random() < 0.3:
+            stacks.append([block])
+        else:
+            rng.choice(stacks).append(block)
+    return {block: "table" if i == 0 else stack[i - 1]
+            for stack in stacks for i, block in enumerate(stack)}
+
+
+@pytest.mark.parametrize("example,pose", [
+    ("blocks_htn", lambda goal: [("achieve", goal)]),
+    ("blocks_hgn", lambda goal: [goal]),
+    ("blocks_gtn", lambda goal: [goal]),
+])
+@pytest.mark.parametrize("verify", [True, False])
+def test_blocks_examples_plan_as_the_compiled_domain_does(example, pose, verify):
+    pytest.importorskip("gtpyhop")
+    with contextlib.redirect_stdout(io.StringIO()):
+        domain = gtpyhop.import_unchanged(f"gtpyhop.examples.{example}").the_domain
+    gtpyhop.set_verify_goals(verify)
+    for seed in range(6):
+        rng = random.Random(seed)
+        blocks = list(range(1, 5 + 3 * seed))
+        pos = _towers(blocks, rng)
+        state = State("s", pos=pos, clear={b: b not in pos.values() for b in blocks},
+                      holding={"hand": False})
+        goal = gtpyhop.Multigoal("g", pos=_towers(blocks, rng))
+        expected = _general(domain, state, pose(goal))
+        assert gtpyhop.find_plan(state, pose(goal), domain=domain) == expected, seed
+        assert state.pos == pos  # the caller's state is never changed
+
+
+def _looping_domain(domain: gtpyhop.Domain) -> None:
+    # A unigoal that holds is followed by backtracking into it: the compiled domain
+    # tries its methods again (each an expansion), and so must the search.
+    domain.declare_actions(move)
+    domain.declare_unigoal_methods("loc", lambda s, who, to: [("move", who, to)],
+                                   lambda s, who, to: False)
+    domain.declare_task_methods("tour", lambda s: [("loc", "a", 1), ("loc", "a", 1),
+                                                   ("loc", "a", 2), ("never",)])
+    domain.declare_task_methods("never", lambda s: False)
+
+
+def test_the_expansion_budget_runs_out_exactly_where_the_compiled_domains_does(domain):
+    _looping_domain(domain)
+    state = State("s", loc={"a": 0})
+    outcomes = []
+    for limit in range(1, 25):
+        def run(planner: Any, limit: int = limit) -> Any:
+            try:
+                return planner(limit)
+            except BudgetExceeded:
+                return "budget"
+        ours = run(lambda n: gtpyhop.find_plan(state, [("tour",)], domain=domain,
+                                               max_expansions=n))
+        theirs = run(lambda n: _general(domain, state, [("tour",)], max_expansions=n))
+        assert ours == (False if theirs is None else theirs), limit
+        outcomes.append(ours)
+    assert "budget" in outcomes and False in outcomes
+
+
+@pytest.mark.parametrize("result,match", [
+    ([("move", "a", 1), []], "not an action, task, unigoal or multigoal"),
+    ([(3, "a")], "not a task"),
+    ([("nowhere",)], "neither an action nor a compound task"),
+])
+def test_a_malformed_method_result_raises_the_compiled_domains_error(domain, result, match):
+    domain.declare_actions(move)
+    domain.declare_task_methods("go", lambda s: result)
+    with pytest.raises(DomainError, match=match):
+        gtpyhop.find_plan(State("s", loc={"a": 0}), [("go",)], domain=domain)
+
+
+def test_a_method_result_with_lists_is_normalised_and_planned(domain):
+    domain.declare_actions(move)
+    domain.declare_task_methods("go", lambda s: [["move", "a", 1], ("move", "a", 2)])
+    state = State("s", loc={"a": 0})
+    tables = search.Tables(domain, True)
+    assert search.plan(tables, state, [("go",)]) == [("move", "a", 1), ("move", "a", 2)]
