@@ -4,9 +4,10 @@
 is: ``Domain``, ``State``, ``Multigoal``, ``declare_actions`` and friends,
 ``find_plan``, ``run_lazy_lookahead``, ``gtpyhop.current_domain``,
 ``gtpyhop.verbose``. Planning goes through rhtn's iterative search, specialised to
-GTPyhop domains (:mod:`rhtn.gtpyhop.search`), with GTPyhop 1.0's semantics: full backtracking, and an
-action that leaves the state unchanged stays in the plan. To run a module that says
-``import gtpyhop`` without editing it, load it with :func:`import_unchanged`.
+GTPyhop domains (:mod:`rhtn.gtpyhop.search`), with GTPyhop 1.0's semantics: full
+backtracking, and an action that leaves the state unchanged stays in the plan. To run
+a module that says ``import gtpyhop`` without editing it, load it with
+:func:`import_unchanged`.
 
 On top of GTPyhop: :func:`declare_directive`, :func:`declare_repairs`, and R-HTN agents
 that act through the domain's commands (:func:`rebel_lookahead`,

@@ -216,9 +216,10 @@ class Domain:
         ``[]`` means there is nothing to do. GTPyhop 1.0's semantics: methods are tried
         in declaration order with full backtracking, and an action that leaves the state
         unchanged stays in the plan. The search is rhtn's loop specialised to GTPyhop
-        domains (:mod:`rhtn.gtpyhop.search`), which does not recurse, so a method that recurses forever loops instead of
-        overflowing the stack: ``max_expansions`` or ``time_limit`` (seconds) bound the
-        search and raise :class:`~rhtn.errors.BudgetExceeded` when they run out.
+        domains (:mod:`rhtn.gtpyhop.search`), which does not recurse, so a method that
+        recurses forever loops instead of overflowing the stack: ``max_expansions`` or
+        ``time_limit`` (seconds) bound the search and raise
+        :class:`~rhtn.errors.BudgetExceeded` when they run out.
         """
         level = _settings.verbose
         rdomain = self.compiled(echo=level >= 3)
