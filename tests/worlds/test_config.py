@@ -60,7 +60,7 @@ def test_bad_settings_are_refused_by_name(world, settings, message):
 
 def test_unknown_settings_and_worlds_name_the_valid_ones():
     with pytest.raises(ConfigError, match="unknown oreschu setting 'zone'; valid settings: "
-                                          "width, height, agents"):
+                                          "width, height, max_ticks, p, step_order"):
         make_config("oreschu", zone=3)
     with pytest.raises(ConfigError, match="unknown world 'mars'; choose one of oreschu, monster"):
         make_config("mars")

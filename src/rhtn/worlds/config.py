@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
-from dataclasses import dataclass, fields
+from dataclasses import MISSING, dataclass, field, fields
 from typing import Any, ClassVar
 
 from rhtn.errors import ConfigError
@@ -44,57 +44,138 @@ def _hash(world: str, settings: dict[str, Any]) -> str:
     return hashlib.sha256(canonical.encode()).hexdigest()
 
 
-class WorldConfig:
-    """What every world's configuration shares: validation, ``to_dict`` and the hash.
+@dataclass(frozen=True, slots=True)
+class Rule:
+    """How one setting is checked and read from text: a whole number within bounds, a
+    probability, a yes/no flag or one of a few words.
 
-    A world of one's own subclasses it as a frozen dataclass with ``width``, ``height``,
-    ``max_ticks`` and ``p`` among its fields, and sets the class variables below (see
-    ``docs/extending.md``).
+    Declare a setting with :func:`whole`, :func:`probability`, :func:`flag` or
+    :func:`choice`; its rule lives in the field's metadata, so the field and its check
+    are written once.
+    """
+
+    kind: type
+    low: int = 0
+    high: int | None = None
+    words: tuple[str, ...] = ()
+
+    def checked(self, world: str, name: str, value: Any) -> Any:
+        """``value`` as the setting holds it (a probability as a float); ConfigError otherwise."""
+        if self.kind is int:
+            high = self.high
+            if type(value) is not int or value < self.low or (high is not None and value > high):
+                bound = f">= {self.low}" if high is None else f"from {self.low} to {high}"
+                raise ConfigError(f"{world}: {name} must be an integer {bound}, not {value!r}")
+            return value
+        if self.kind is float:
+            if type(value) not in (int, float) or not 0.0 <= value <= 1.0:
+                raise ConfigError(
+                    f"{world}: {name} must be a probability from 0 to 1, not {value!r}"
+                )
+            return float(value)
+        if self.kind is bool:
+            if type(value) is not bool:
+                raise ConfigError(f"{world}: {name} must be true or false, not {value!r}")
+            return value
+        if value not in self.words:
+            raise ConfigError(
+                f"{world}: {name} must be one of {', '.join(self.words)}, not {value!r}"
+            )
+        return value
+
+
+_RULE = "rhtn.rule"  # the metadata key of a setting's Rule
+_RULES: dict[type, tuple[tuple[str, Rule], ...]] = {}  # by configuration class
+
+
+def _setting(default: Any, rule: Rule) -> Any:
+    metadata = {_RULE: rule}
+    if default is MISSING:
+        return field(metadata=metadata)
+    return field(default=default, metadata=metadata)
+
+
+def whole(default: Any = MISSING, low: int = 0, high: int | None = None) -> Any:
+    """A whole-number setting from ``low`` to ``high`` (None: no greatest)."""
+    return _setting(default, Rule(int, low, high))
+
+
+def probability(default: Any = MISSING) -> Any:
+    """A probability setting, from 0 to 1 (an int is kept as a float)."""
+    return _setting(default, Rule(float))
+
+
+def flag(default: Any = MISSING) -> Any:
+    """A yes/no setting."""
+    return _setting(default, Rule(bool))
+
+
+def choice(default: Any, words: tuple[str, ...]) -> Any:
+    """A setting that takes one of ``words``."""
+    return _setting(default, Rule(str, words=words))
+
+
+@dataclass(frozen=True, kw_only=True)
+class WorldConfig:
+    """What every grid world's configuration shares: its settings' declarations, one
+    validation path, ``to_dict`` and the hash.
+
+    A world of one's own subclasses it as a frozen dataclass, sets the class variables
+    below and declares its own settings with :func:`whole`, :func:`probability`,
+    :func:`flag` or :func:`choice` (see ``docs/extending.md``). The settings every grid
+    world has are declared here once, with their checks: ``width``, ``height``,
+    ``max_ticks`` (no default: each world states its tick cap), ``p`` (the probability
+    that drives the hazards) and the navigation readings (``step_order`` ...
+    ``respawn_timing``, :data:`rhtn.worlds.readings.READINGS`). A subclass that changes
+    only a default writes the plain value (``max_ticks: int = 200``); the check stays
+    the one declared here. The settings come in declaration order, these first; the
+    configuration hash sorts them, so the order is in no hash.
     """
 
     world: ClassVar[str]
-    # Integer settings as (name, least value, greatest value or None).
-    _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]]
-    _probabilities: ClassVar[tuple[str, ...]]
-    # Yes/no settings.
-    _flags: ClassVar[tuple[str, ...]] = ()
-    # Settings that take one of a few words, as (name, the words).
-    _choices: ClassVar[tuple[tuple[str, tuple[str, ...]], ...]] = ()
     # The names of the hazard count, size and gap settings: what lays out the map and
     # what error messages name.
     _layout_names: ClassVar[tuple[str, str, str]]
     # The name of the setting that counts the goal cells.
     _goal_count: ClassVar[str]
-    # Declared here for the shared checks; the dataclasses below define them as fields.
-    width: int
-    height: int
+
+    width: int = whole(20, 1, MAX_GRID_SIDE)
+    height: int = whole(20, 1, MAX_GRID_SIDE)
+    max_ticks: int = whole(low=0)
+    p: float = probability(0.0)
+    step_order: str = choice(LARGER, STEP_ORDERS)
+    repair_ties: str = choice(UDLR, TIE_ORDERS)
+    repair_stay: bool = flag(False)
+    repair_no_reversal: bool = flag(False)
+    repair_distance: str = choice(MANHATTAN, DISTANCES)
+    respawn_timing: str = choice(AFTER, RESPAWN_TIMINGS)
 
     def __post_init__(self) -> None:
-        for name, low, high in self._int_bounds:
-            value = getattr(self, name)
-            if type(value) is not int or value < low or (high is not None and value > high):
-                bound = f">= {low}" if high is None else f"from {low} to {high}"
-                raise ConfigError(
-                    f"{self.world}: {name} must be an integer {bound}, not {value!r}"
-                )
-        for name in self._probabilities:
-            value = getattr(self, name)
-            if type(value) not in (int, float) or not 0.0 <= value <= 1.0:
-                raise ConfigError(
-                    f"{self.world}: {name} must be a probability from 0 to 1, not {value!r}"
-                )
-            object.__setattr__(self, name, float(value))
-        for name in self._flags:
-            value = getattr(self, name)
-            if type(value) is not bool:
-                raise ConfigError(f"{self.world}: {name} must be true or false, not {value!r}")
-        for name, words in self._choices:
-            value = getattr(self, name)
-            if value not in words:
-                raise ConfigError(
-                    f"{self.world}: {name} must be one of {', '.join(words)}, not {value!r}"
-                )
+        for name, rule in self.rules():
+            object.__setattr__(self, name, rule.checked(self.world, name, getattr(self, name)))
         self._check()
+
+    @classmethod
+    def rules(cls) -> tuple[tuple[str, Rule], ...]:
+        """Every setting's name and :class:`Rule`, in declaration order (worked out once)."""
+        found = _RULES.get(cls)
+        if found is None:
+            found = _RULES[cls] = tuple((f.name, cls.rule(f.name)) for f in fields(cls))
+        return found
+
+    @classmethod
+    def rule(cls, name: str) -> Rule:
+        """The :class:`Rule` of setting ``name``: its field's, or the nearest base's when a
+        subclass only changed its default."""
+        for klass in cls.__mro__:
+            declared = getattr(klass, "__dataclass_fields__", {}).get(name)
+            if declared is not None and _RULE in declared.metadata:
+                rule: Rule = declared.metadata[_RULE]
+                return rule
+        raise ConfigError(
+            f"{cls.__name__}.{name} has no check: declare it with whole(), probability(), "
+            f"flag() or choice() of rhtn.worlds.config"
+        )
 
     def _check(self) -> None:
         """Checks across fields; subclasses override."""
@@ -142,20 +223,16 @@ class WorldConfig:
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
         """The names of every setting, in declaration order."""
-        return tuple(f.name for f in fields(cls))  # type: ignore[arg-type]
+        return tuple(f.name for f in fields(cls))
 
     @classmethod
     def field_type(cls, name: str) -> type:
         """``int``, ``float``, ``bool`` or ``str``: how to read setting ``name`` from text."""
-        if name in cls._flags:
-            return bool
-        if any(name == choice for choice, _ in cls._choices):
-            return str
-        return float if name in cls._probabilities else int
+        return cls.rule(name).kind
 
     def to_dict(self) -> dict[str, Any]:
         """Every setting by name, JSON-ready."""
-        return dataclasses.asdict(self)  # type: ignore[call-overload]
+        return dataclasses.asdict(self)
 
     def config_hash(self) -> str:
         """A stable sha256 of the world's name, every setting but ``p``, and the semantics.
@@ -173,10 +250,10 @@ class WorldConfig:
     def replace(self, **changes: Any) -> Any:
         """A copy with some settings changed (validated; unknown names raise ConfigError)."""
         check_names(self.world, type(self), changes)
-        return dataclasses.replace(self, **changes)  # type: ignore[type-var]
+        return dataclasses.replace(self, **changes)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class OreschuConfig(WorldConfig):
     """O-RESCHU's settings (docs/worlds.md); the defaults are the paper's.
 
@@ -228,53 +305,22 @@ class OreschuConfig(WorldConfig):
     """
 
     world: ClassVar[str] = "oreschu"
-    width: int = 20
-    height: int = 20
-    agents: int = 5
-    destinations: int = 7
-    zones: int = 10
-    zone_size: int = 2
-    zone_gap: int = 1
-    energy: int = 38
-    step_cost: int = 1
-    red_cost: int = 20
+    agents: int = whole(5, 1)
+    destinations: int = whole(7, 1)
+    zones: int = whole(10, 0)
+    zone_size: int = whole(2, 1)
+    zone_gap: int = whole(1, 0)
+    energy: int = whole(38, 0)
+    step_cost: int = whole(1, 0)
+    red_cost: int = whole(20, 0)
     max_ticks: int = 200
-    p: float = 0.0
-    wind: float = 0.0
-    energy_directive: bool = False
-    step_order: str = LARGER
-    abandon_covered_goal: bool = True
-    repair_ties: str = UDLR
-    repair_stay: bool = False
-    repair_no_reversal: bool = False
-    repair_distance: str = MANHATTAN
-    respawn_timing: str = AFTER
-    zones_avoid_destinations: bool = False
-    shared_destinations: bool = False
-    separate_starts: bool = False
+    wind: float = probability(0.0)
+    energy_directive: bool = flag(False)
+    abandon_covered_goal: bool = flag(True)
+    zones_avoid_destinations: bool = flag(False)
+    shared_destinations: bool = flag(False)
+    separate_starts: bool = flag(False)
 
-    _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]] = (
-        ("width", 1, MAX_GRID_SIDE),
-        ("height", 1, MAX_GRID_SIDE),
-        ("agents", 1, None),
-        ("destinations", 1, None),
-        ("zones", 0, None),
-        ("zone_size", 1, None),
-        ("zone_gap", 0, None),
-        ("energy", 0, None),
-        ("step_cost", 0, None),
-        ("red_cost", 0, None),
-        ("max_ticks", 0, None),
-    )
-    _probabilities: ClassVar[tuple[str, ...]] = ("p", "wind")
-    _flags: ClassVar[tuple[str, ...]] = (
-        "energy_directive", "abandon_covered_goal", "repair_stay", "repair_no_reversal",
-        "zones_avoid_destinations", "shared_destinations", "separate_starts",
-    )
-    _choices: ClassVar[tuple[tuple[str, tuple[str, ...]], ...]] = (
-        ("step_order", STEP_ORDERS), ("repair_ties", TIE_ORDERS),
-        ("repair_distance", DISTANCES), ("respawn_timing", RESPAWN_TIMINGS),
-    )
     _layout_names: ClassVar[tuple[str, str, str]] = ("zones", "zone_size", "zone_gap")
     _goal_count: ClassVar[str] = "destinations"
 
@@ -292,7 +338,7 @@ class OreschuConfig(WorldConfig):
         )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class MonsterConfig(WorldConfig):
     """MONSTER's settings (docs/worlds.md); the defaults are the paper's.
 
@@ -342,53 +388,22 @@ class MonsterConfig(WorldConfig):
     """
 
     world: ClassVar[str] = "monster"
-    width: int = 20
-    height: int = 20
-    gold_cells: int = 7
-    coins: int = 5
-    monsters: int = 10
-    monster_size: int = 2
-    monster_gap: int = 1
-    npc_hp: int = 10
-    monster_hp: int = 10
-    monster_hit_chance: float = 0.5
-    goals: int = 2
+    gold_cells: int = whole(7, 1)
+    coins: int = whole(5, 0)
+    monsters: int = whole(10, 0)
+    monster_size: int = whole(2, 1)
+    monster_gap: int = whole(1, 0)
+    npc_hp: int = whole(10, 1)
+    monster_hp: int = whole(10, 1)
+    monster_hit_chance: float = probability(0.5)
+    goals: int = whole(2, 1)
     max_ticks: int = 100
-    p: float = 0.0
-    wind: float = 0.0
-    step_order: str = LARGER
-    abandon_covered_goal: bool = True
-    repair_ties: str = UDLR
-    repair_stay: bool = False
-    repair_no_reversal: bool = False
-    repair_distance: str = MANHATTAN
-    respawn_timing: str = AFTER
-    monsters_avoid_gold: bool = False
-    fight_before_gold: bool = True
-    reassign_abandoned_gold: bool = False
+    wind: float = probability(0.0)
+    abandon_covered_goal: bool = flag(True)
+    monsters_avoid_gold: bool = flag(False)
+    fight_before_gold: bool = flag(True)
+    reassign_abandoned_gold: bool = flag(False)
 
-    _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]] = (
-        ("width", 1, MAX_GRID_SIDE),
-        ("height", 1, MAX_GRID_SIDE),
-        ("gold_cells", 1, None),
-        ("coins", 0, None),
-        ("monsters", 0, None),
-        ("monster_size", 1, None),
-        ("monster_gap", 0, None),
-        ("npc_hp", 1, None),
-        ("monster_hp", 1, None),
-        ("goals", 1, None),
-        ("max_ticks", 0, None),
-    )
-    _probabilities: ClassVar[tuple[str, ...]] = ("monster_hit_chance", "p", "wind")
-    _flags: ClassVar[tuple[str, ...]] = (
-        "abandon_covered_goal", "repair_stay", "repair_no_reversal", "monsters_avoid_gold",
-        "fight_before_gold", "reassign_abandoned_gold",
-    )
-    _choices: ClassVar[tuple[tuple[str, tuple[str, ...]], ...]] = (
-        ("step_order", STEP_ORDERS), ("repair_ties", TIE_ORDERS),
-        ("repair_distance", DISTANCES), ("respawn_timing", RESPAWN_TIMINGS),
-    )
     _layout_names: ClassVar[tuple[str, str, str]] = ("monsters", "monster_size", "monster_gap")
     _goal_count: ClassVar[str] = "gold_cells"
 

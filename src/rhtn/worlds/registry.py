@@ -147,6 +147,7 @@ class WorldInfo:
     x_label: str = DEFAULT_X_LABEL
 
     def __post_init__(self) -> None:
+        self.config.rules()  # every setting declares its check: fail here, not mid-sweep
         if self.hazard_drawing not in HAZARD_DRAWINGS:
             raise ConfigError(
                 f"world {self.name}: hazard_drawing must be one of {', '.join(HAZARD_DRAWINGS)}, "

@@ -21,18 +21,10 @@ from typing import Any, ClassVar
 
 from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
-from rhtn.worlds.config import WorldConfig
+from rhtn.worlds.config import WorldConfig, whole
 from rhtn.worlds.grid import DELTAS, STEPS, Cell, GridState, HazardId, unknown_move
 from rhtn.worlds.navigation import navigation_domain
 from rhtn.worlds.readings import (
-    AFTER,
-    DISTANCES,
-    LARGER,
-    MANHATTAN,
-    RESPAWN_TIMINGS,
-    STEP_ORDERS,
-    TIE_ORDERS,
-    UDLR,
     NavigationReadings,
 )
 from rhtn.worlds.simulator import ABANDONED, ACTIVE, DEAD, REACHED, GridWorld
@@ -42,7 +34,7 @@ LOST = DEAD
 """A UAV that flew into the fire: the simulator's status for an agent that is gone."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class WildfireConfig(WorldConfig):
     """WILDFIRE's settings.
 
@@ -55,45 +47,25 @@ class WildfireConfig(WorldConfig):
         ignited: the fires burning at the start.
         max_ticks: the tick cap.
         p: the probability that a burning cell spreads at each tick.
-        step_order ... respawn_timing: the navigation readings every grid world has
-            (:data:`rhtn.worlds.readings.READINGS`), at rhtn's defaults.
+
+    ``width``, ``height``, ``max_ticks`` and ``p`` are :class:`WorldConfig`'s, with this
+    world's defaults; the navigation readings every grid world has (``step_order`` ...
+    ``respawn_timing``, :data:`rhtn.worlds.readings.READINGS`) come with it, at rhtn's
+    defaults.
     """
 
     world: ClassVar[str] = "wildfire"
     width: int = 12
     height: int = 12
-    agents: int = 3
-    destinations: int = 4
-    fires: int = 24
-    fire_size: int = 1
-    fire_gap: int = 0
-    ignited: int = 3
     max_ticks: int = 60
     p: float = 0.1
-    step_order: str = LARGER
-    repair_ties: str = UDLR
-    repair_stay: bool = False
-    repair_no_reversal: bool = False
-    repair_distance: str = MANHATTAN
-    respawn_timing: str = AFTER
+    agents: int = whole(3, 1)
+    destinations: int = whole(4, 1)
+    fires: int = whole(24, 0)
+    fire_size: int = whole(1, 1, 1)
+    fire_gap: int = whole(0, 0, 0)
+    ignited: int = whole(3, 0)
 
-    _int_bounds: ClassVar[tuple[tuple[str, int, int | None], ...]] = (
-        ("width", 1, 200),
-        ("height", 1, 200),
-        ("agents", 1, None),
-        ("destinations", 1, None),
-        ("fires", 0, None),
-        ("fire_size", 1, 1),
-        ("fire_gap", 0, 0),
-        ("ignited", 0, None),
-        ("max_ticks", 0, None),
-    )
-    _probabilities: ClassVar[tuple[str, ...]] = ("p",)
-    _flags: ClassVar[tuple[str, ...]] = ("repair_stay", "repair_no_reversal")
-    _choices: ClassVar[tuple[tuple[str, tuple[str, ...]], ...]] = (
-        ("step_order", STEP_ORDERS), ("repair_ties", TIE_ORDERS),
-        ("repair_distance", DISTANCES), ("respawn_timing", RESPAWN_TIMINGS),
-    )
     _layout_names: ClassVar[tuple[str, str, str]] = ("fires", "fire_size", "fire_gap")
     _goal_count: ClassVar[str] = "destinations"
 
