@@ -62,4 +62,4 @@ def test_a_parser_for_one_subcommand_holds_only_that_one():
     one = build_parser("verify")
     for parser, names in ((full, [name for name, _ in SUBCOMMANDS]), (one, ["verify"])):
         sub = next(a for a in parser._actions if a.dest == "command")
-        assert list(sub.choices) == names  # type: ignore[attr-defined]
+        assert list(sub.choices) == names

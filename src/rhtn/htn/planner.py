@@ -40,6 +40,11 @@ Node = tuple[Task, "str | None", Any, int, Any]
 """A decomposition-tree node: ``(task, method name or None for an action, parent, serial,
 mark)``; ``mark`` is None unless the domain prunes revisits (see :func:`find_plan`)."""
 
+Mark = tuple[Task, int, Any, Any, int, Any]
+"""One guarded ancestor on a branch, for revisit pruning: ``(task, state hash, state, the
+next mark up, depth, jump)``. ``jump`` is a mark further up, placed so that any ancestor
+is found in a logarithmic number of steps (Myers' skew-binary jump pointers)."""
+
 
 
 def to_cells(tasks: Iterable[Task], parent: Any = None, rest: Any = None) -> Any:
@@ -231,6 +236,12 @@ def _search(
     # Recursive tasks not to decompose again on their own branch in the same state.
     revisit = domain.revisit_tasks
     visited: set[tuple[int, Any]] | None = set() if domain.remember_visits else None
+    # Every live mark by (task, state hash), and the keys in the order the marks were
+    # made, so that backtracking to a choice point drops the marks made after it. A
+    # revisit is then found among the few marks of the same task and state, not by
+    # walking the whole branch (as long as the plan, in a tail-recursive domain).
+    marks_by_key: dict[tuple[Task, int], list[Mark]] = {}
+    mark_log: list[tuple[Task, int]] = []
     kept: list[Any] = []
     state_type = type(state)
     max_expansions = check_max_expansions(max_expansions)
@@ -241,7 +252,8 @@ def _search(
     plan: list[Task] = []
     nodes: list[Node] = []
     # Choice point: (task, parent, rest, state, plan length, node count, next method index,
-    # and None or the (method, iterator) whose further decompositions come first).
+    # None or the (method, iterator) whose further decompositions come first, and the
+    # number of marks made before the task's own).
     choices: list[tuple[Any, ...]] = []
     expansions = 0
     # (task, parent, rest, method index, pending) of a compound task to resume after
@@ -293,17 +305,20 @@ def _search(
                 cells, state, plan_len, node_len, resume = resume
                 del plan[plan_len:]
                 del nodes[node_len:]
+                if len(mark_log) > resume[5]:
+                    _drop_marks(marks_by_key, mark_log, resume[5])
                 continue
             task_methods = methods.get(name)
             if task_methods is None:
                 raise _undeclared(domain, task, parent)
             index = 0
             mark = None
+            marks_before = len(mark_log)
             if revisit:
-                # The mark chain links the guarded ancestors on this branch: (task, state
-                # hash, state, next mark up). Seeing this task in this state there again
-                # means a loop that made no progress: no method is tried (HyperTensioN's
-                # dejavu).
+                # The mark chain links the guarded ancestors on this branch (see Mark).
+                # Seeing this task in this state there again means a loop that made no
+                # progress: no method is tried (HyperTensioN's dejavu). The marks of the
+                # same task and state hash are looked up, then checked to be on the chain.
                 mark = parent[4] if parent is not None and parent[3] == serial else None
                 if name in revisit:
                     if visited is not None:
@@ -317,22 +332,20 @@ def _search(
                             visited.add(seen_key)
                             kept.append(cells)  # keeps id(cells) from being reused
                     key = hash(state)
-                    seen = mark
-                    while seen is not None:
-                        if seen[1] == key and seen[0] == task and seen[2] == state:
-                            index = len(task_methods)
-                            break
-                        seen = seen[3]
-                    mark = (task, key, state, mark)
+                    same = marks_by_key.get((task, key))
+                    if same is not None and _on_branch(same, mark, state):
+                        index = len(task_methods)
+                    else:
+                        mark = _new_mark(task, key, state, mark, marks_by_key, mark_log)
         else:
-            task, parent, rest, index, pending = resume
+            task, parent, rest, index, pending, marks_before = resume
             resume = None
             task_methods = methods[task[0]]
             mark = None
             if revisit:
                 mark = parent[4] if parent is not None and parent[3] == serial else None
                 if task[0] in revisit:
-                    mark = (task, hash(state), state, mark)
+                    mark = _new_mark(task, hash(state), state, mark, marks_by_key, mark_log)
             if pending is not None:
                 # A method that yields its decompositions lazily: its next one comes before
                 # the task's next method.
@@ -347,7 +360,7 @@ def _search(
                     raise _out_of_time(time_limit, expansions, started)
                 if subtasks is not None:
                     choices.append((task, parent, rest, state, len(plan), len(nodes), index,
-                                    pending))
+                                    pending, marks_before))
                     node = (task, method.name,
                             parent if parent is None or parent[3] == serial else None, serial,
                             mark)
@@ -390,9 +403,10 @@ def _search(
                 if subtasks is None:
                     continue
                 choices.append((task, parent, rest, state, len(plan), len(nodes), index,
-                                (method, alternatives)))
+                                (method, alternatives), marks_before))
             elif index < count:
-                choices.append((task, parent, rest, state, len(plan), len(nodes), index, None))
+                choices.append((task, parent, rest, state, len(plan), len(nodes), index, None,
+                                marks_before))
             # Online, a node never points at an earlier decision's nodes: memory stays bounded
             # however long the agent runs.
             node = (task, method.name, parent if parent is None or parent[3] == serial else None,
@@ -414,6 +428,8 @@ def _search(
             cells, state, plan_len, node_len, resume = resume
             del plan[plan_len:]
             del nodes[node_len:]
+            if len(mark_log) > resume[5]:
+                _drop_marks(marks_by_key, mark_log, resume[5])
 
 
 def _pull(domain: Domain, method: Method, task: Task, alternatives: Any) -> list[Task] | None:
@@ -442,8 +458,64 @@ def _backtrack(choices: list[tuple[Any, ...]]) -> tuple[Any, ...] | None:
     """Pop the newest choice point: (cells, state, plan length, node count, resume tuple)."""
     if not choices:
         return None
-    task, parent, rest, state, plan_len, node_len, index, pending = choices.pop()
-    return None, state, plan_len, node_len, (task, parent, rest, index, pending)
+    task, parent, rest, state, plan_len, node_len, index, pending, marks = choices.pop()
+    return None, state, plan_len, node_len, (task, parent, rest, index, pending, marks)
+
+
+def _new_mark(
+    task: Task, key: int, state: Any, up: Mark | None,
+    marks_by_key: dict[tuple[Task, int], list[Mark]], mark_log: list[tuple[Task, int]],
+) -> Mark:
+    """A mark for ``task`` in ``state`` below ``up``, entered in the index of live marks."""
+    if up is None:
+        mark: Mark = (task, key, state, None, 0, None)
+    else:
+        # Myers' rule: jump twice as far as the mark above when its jump and its jump's
+        # jump span equal distances, else one step; a root mark jumps to itself (None).
+        jump = up[5]
+        if jump is None:
+            mark = (task, key, state, up, 1, up)
+        else:
+            further = jump[5] if jump[5] is not None else jump
+            far = further if up[4] - jump[4] == jump[4] - further[4] else up
+            mark = (task, key, state, up, up[4] + 1, far)
+    entry = (task, key)
+    same = marks_by_key.get(entry)
+    if same is None:
+        marks_by_key[entry] = [mark]
+    else:
+        same.append(mark)
+    mark_log.append(entry)
+    return mark
+
+
+def _on_branch(same: list[Mark], mark: Mark | None, state: Any) -> bool:
+    """True when one of ``same`` (marks of one task and state hash) is ``mark`` or above it
+    and its state equals ``state``: the task is met again on its own branch."""
+    if mark is None:
+        return False
+    for candidate in reversed(same):
+        depth = candidate[4]
+        up = mark
+        while up[4] > depth:
+            jump = up[5]
+            up = jump if jump[4] >= depth else up[3]
+        if up is candidate and candidate[2] == state:
+            return True
+    return False
+
+
+def _drop_marks(
+    marks_by_key: dict[tuple[Task, int], list[Mark]], mark_log: list[tuple[Task, int]],
+    keep: int,
+) -> None:
+    """Forget the marks made after the first ``keep``: their branch was backtracked over."""
+    while len(mark_log) > keep:
+        entry = mark_log.pop()
+        same = marks_by_key[entry]
+        same.pop()
+        if not same:
+            del marks_by_key[entry]
 
 
 def _out_of_time(time_limit: float | None, expansions: int, started: float) -> BudgetExceeded:
