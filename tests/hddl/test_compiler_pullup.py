@@ -93,3 +93,43 @@ def test_the_first_subtasks_entry_prunes_too():
     off = run(parse_problem(text, domain, pullup=False))
     assert on[0] == off[0] == ["make b", "use b"]
     assert (on[1], off[1]) == (5, 7)
+
+
+TWO_WAYS = """
+(define (domain TwoWays)
+  (:requirements :typing :hierarchy)
+  (:types part)
+  (:predicates (ready ?x - part) (warm) (done ?x - part) (painted ?x - part))
+  (:task work :parameters ())
+  (:task finish :parameters (?x - part))
+  (:method m-work
+    :parameters (?x - part)
+    :task (work)
+    :ordered-subtasks (and (warm_up) (finish ?x)))
+  (:method m-finish-paint
+    :parameters (?x - part)
+    :task (finish ?x)
+    :ordered-subtasks (and (paint ?x) (seal ?x)))
+  (:method m-finish-seal
+    :parameters (?x - part)
+    :task (finish ?x)
+    :ordered-subtasks (seal ?x))
+  (:action warm_up :parameters () :precondition () :effect (warm))
+  (:action paint :parameters (?x - part) :precondition (and (ready ?x) (warm))
+    :effect (painted ?x))
+  (:action seal :parameters (?x - part) :precondition (and (ready ?x) (warm))
+    :effect (done ?x)))
+"""
+
+
+def test_what_every_method_of_a_later_task_needs_is_pulled_up():
+    # finish has two methods; both start with an action needing (ready ?x), which
+    # warm_up cannot add: m-work binds ?x from (ready ?x) instead of trying a, b, c.
+    # (warm) is needed too, but warm_up adds it: it stays where it is.
+    domain = parse_domain(TWO_WAYS)
+    text = """(define (problem p) (:domain TwoWays)
+      (:objects a b c - part) (:htn :ordered-subtasks (work)) (:init (ready c)))"""
+    on = run(parse_problem(text, domain))
+    off = run(parse_problem(text, domain, pullup=False))
+    assert on[0] == off[0] == ["warm_up", "paint c", "seal c"]
+    assert (on[1], off[1]) == (6, 14)

@@ -16,10 +16,11 @@ Unification is type-aware ("typredicate"): an effect ``(at ?v ?l)`` with ``?v - 
 cannot touch ``(at ?p ?x)`` with ``?p - package`` when no object is both; constants are
 one-object types and a variable repeated in the effect or the literal must take one value.
 
-A compound task with exactly one method has *entry conditions*: the literals its method
-needs in the state the task starts in (the method's precondition and constraints, its
-first subtask's, and what it pulls up from its later subtasks), with the method's own
-parameters as existential variables. Those pull up through a caller like an action's
+A compound task has *entry conditions*: the literals its methods need in the state the
+task starts in (a method's precondition and constraints, its first subtask's, and what
+it pulls up from its later subtasks). With one method, its own parameters become
+existential variables; with several, only the literals over the task's parameters that
+every method needs count. Those pull up through a caller like an action's
 precondition, so a condition two levels down (Transport's ``load -> pick_up``) is seen.
 """
 
@@ -29,7 +30,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from itertools import count
 
-from rhtn.hddl.conditions import Layout, conjuncts
+from rhtn.hddl.conditions import Layout, conjuncts, free_variables
 from rhtn.hddl.model import (
     Action,
     Atom,
@@ -38,6 +39,7 @@ from rhtn.hddl.model import (
     Formula,
     Method,
     Not,
+    Parameter,
     Subtask,
     is_variable,
 )
@@ -175,15 +177,37 @@ class PullUp:
         self._entries[task] = None  # a task met again while computing its own: nothing known
         methods = [m for m in self.dm.methods if m.task.name == task]
         schema = self.dm.tasks.get(task)
-        if len(methods) != 1 or schema is None:
+        if not methods or schema is None:
             return None
-        method = methods[0]
+        entries = []
+        for method in methods:
+            entry = self._method_as_task_entry(method, schema.parameters)
+            if entry is None:
+                return None
+            entries.append(entry)
+        if len(entries) == 1:
+            found = entries[0]
+        else:
+            # Whichever method is chosen, what they all need holds: the literals over the
+            # task's own parameters common to every method.
+            common = [f for f in entries[0].literals
+                      if not free_variables(f) & entries[0].existential.keys()]
+            for other in entries[1:]:
+                common = [f for f in common if f in other.literals]
+            found = Entry(tuple(common))
+        self._entries[task] = found
+        return found
+
+    def _method_as_task_entry(
+        self, method: Method, parameters: Sequence[Parameter]
+    ) -> Entry | None:
+        """``method``'s entry in the names of its task's ``parameters``."""
         args = method.task.args
         if not all(is_variable(t) for t in args) or len(set(args)) != len(args):
             return None  # a constant or repeated argument: keep it simple, say nothing
         literals, types = self.method_entry(method)
         # The method's parameters in the task's names; the others stay existential.
-        mapping = {a: p.name for a, p in zip(args, schema.parameters, strict=True)}
+        mapping = {a: p.name for a, p in zip(args, parameters, strict=True)}
         existential: dict[str, Types] = {}
         tag = next(self._fresh)
         for var, var_types in types.items():
@@ -191,9 +215,7 @@ class PullUp:
                 # A name no HDDL variable has, so it cannot clash with the task's.
                 mapping[var] = fresh = f"?~{tag}~{var.lstrip('?').rsplit('~', 1)[-1]}"
                 existential[fresh] = var_types
-        entry = Entry(tuple(_rename(f, mapping) for f in literals), existential)
-        self._entries[task] = entry
-        return entry
+        return Entry(tuple(_rename(f, mapping) for f in literals), existential)
 
     def method_entry(self, method: Method) -> tuple[list[Formula], dict[str, Types]]:
         """The literals ``method`` needs where it starts, and the types of their variables.
