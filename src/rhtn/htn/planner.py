@@ -203,12 +203,94 @@ def seek_first_action(
     method) as it would for an inapplicable one. The generic plan repair
     (:mod:`rhtn.rebel.plan_repair`) refuses unsafe actions this way.
     """
-    result = _search(domain, state, cells, True, max_expansions, time_limit, serial=serial,
-                     accept=accept)
+    if accept is None and time_limit is None:
+        result = first_action(domain, state, cells, serial,
+                              _expansion_limit(max_expansions))
+    else:
+        result = _search(domain, state, cells, True, max_expansions, time_limit,
+                         serial=serial, accept=accept)
     if result is None:
         return None
     action, projected, rest, node, expansions = result
     return FirstAction(action, projected, rest, node, expansions)
+
+
+def first_action(domain: Domain, state: Any, cells: Any, serial: int, limit: int) -> Any:
+    """:func:`seek_first_action` without a time limit or ``accept``, as a plain tuple.
+
+    Returns ``(action, projected, rest, node, expansions)`` (what :class:`FirstAction`
+    holds) or None; ``limit`` is a checked expansion budget (``sys.maxsize`` for none).
+    The online agent takes one decision per agent per tick, so this is its hot path:
+    most decisions decompose straight down to an applicable action, trying methods in
+    order with nothing to undo, and that descent runs here without the bookkeeping of
+    backtracking. At the first step that would need it (an inapplicable action, a task
+    no method applies to, a method yielding its decompositions lazily, the budget
+    running out, revisit pruning), the general search runs from the start instead;
+    methods and actions are functions of the state, so it finds exactly what it would
+    have found alone, with the same expansion count.
+    """
+    if domain.revisit_tasks or domain.remember_visits:
+        return _search(domain, state, cells, True, limit, None, serial=serial)
+    start = cells
+    actions = domain.actions
+    methods = domain.methods
+    expansions = 0
+    while cells is not None:
+        task, parent, rest = cells
+        name = task[0]
+        fn = actions.get(name)
+        if fn is not None:
+            expansions += 1
+            try:
+                new_state = fn(state, *task[1:])
+            except TypeError:
+                _check_arity(domain, "action", name, fn, state, task, parent)
+                raise
+            if new_state is None or new_state is False or new_state is True or (
+                type(new_state) is not type(state) and not isinstance(new_state, type(state))
+            ):
+                break  # not applicable (backtrack), or a bad result the search reports
+            return task, new_state, rest, (task, None, parent, serial, None), expansions
+        task_methods = methods.get(name)
+        if task_methods is None:
+            raise _undeclared(domain, task, parent)
+        args = task[1:]
+        for method in task_methods:
+            expansions += 1
+            if expansions > limit:
+                break
+            try:
+                subtasks = method.fn(state, *args)
+            except TypeError:
+                _check_arity(domain, f"method {method.name!r} of", name, method.fn, state,
+                             task, parent)
+                raise
+            if subtasks is None or subtasks is False:
+                continue
+            if type(subtasks) is not list:
+                expansions = limit + 1  # an iterator of decompositions: the general search
+                break
+            node = (task, method.name, parent if parent is None or parent[3] == serial else None,
+                    serial, None)
+            cells = rest
+            for sub in reversed(subtasks):
+                if type(sub) is not tuple or not sub or type(sub[0]) is not str:
+                    check_task(sub, f"the result of method {method.name!r} for {task!r}")
+                cells = (sub, node, cells)
+            break
+        else:
+            break  # no method applies: backtrack
+        if expansions > limit:
+            break
+    else:
+        return None, state, None, None, expansions
+    return _search(domain, state, start, True, limit, None, serial=serial)
+
+
+def _expansion_limit(max_expansions: int | None) -> int:
+    """A checked ``max_expansions`` as a bound on expansions (``sys.maxsize`` for none)."""
+    max_expansions = check_max_expansions(max_expansions)
+    return sys.maxsize if max_expansions is None else max_expansions
 
 
 def _initial_cells(tasks: Sequence[Task]) -> Any:

@@ -10,12 +10,13 @@ Executed actions are never backtracked over.
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Collection, Iterator, Sequence
 from typing import Any
 
 from rhtn.errors import ConfigError, DomainError, KeptViolationError, RepairLoopError
 from rhtn.htn.domain import Domain
-from rhtn.htn.planner import FirstAction, from_cells, seek_first_action, to_cells
+from rhtn.htn.planner import FirstAction, first_action, from_cells, seek_first_action, to_cells
 from rhtn.htn.tasks import Task, check_task
 from rhtn.limits import DEFAULT_DECISION_EXPANSIONS, check_max_expansions
 from rhtn.rebel.decision import (
@@ -140,38 +141,94 @@ class Agent:
         (the tasks and methods down to the action, for explanations) is left empty
         instead of being collected.
         """
-        self._serial += 1
-        events: list[DirectiveEvent] = []
-        checks = bool(self.domain.directives)
-        heeds = self.policy.heeds_directives
         # The task the agent was working on when the decision began, whatever repairs do.
         task = self._cells[0] if self._cells is not None else None
+        status, action, node, events = self._take(state)
+        chain = _chain(node) if record and node is not None else ()
+        return Decision(self.name, status, action, chain, events, tick, task)
+
+    def decide_action(self, state: Any) -> tuple[str, Task | None, bool]:
+        """The decision :meth:`decide` takes in ``state``, as ``(status, action, stop)``.
+
+        For a caller that keeps nothing of the decision but what to execute (a sweep's
+        episodes): no :class:`~rhtn.rebel.decision.Decision` is built. ``stop`` is True
+        when the agent abandons because it cannot go on at all (boxed in), as
+        :attr:`Decision.stopped <rhtn.rebel.decision.Decision.stopped>` of the last event
+        says.
+        """
+        status, action, _, events = self._take(state)
+        return status, action, bool(events) and events[-1].stop
+
+    def _take(self, state: Any) -> tuple[str, Task | None, Any, tuple[DirectiveEvent, ...]]:
+        """One trip through RSeekPlan: ``(status, action, node of the action, events)``.
+
+        The agent's task list is left as the decision leaves it. Most decisions meet no
+        D-discrepancy: their first action is found and checked here directly, and only a
+        decision with something to answer (or to look further ahead for, or an override
+        to consult) goes through :meth:`_checked`, which checks again from the same
+        found action (directive predicates are functions of the state).
+        """
+        self._serial += 1
+        cells = self._cells
+        if cells is None:
+            return IDLE, None, None, ()
+        domain = self.domain
+        limit = self.max_expansions
+        found = first_action(domain, state, cells, self._serial,
+                             sys.maxsize if limit is None else limit)
+        if found is None:
+            self._cells = None
+            return FAILED, None, None, ()
+        action = found[0]
+        if action is None:
+            self._cells = None
+            return IDLE, None, None, ()
+        directives = domain.directives
+        if directives:
+            if self.policy.heeds_directives and (self.lookahead != 1 or self._overrides):
+                return self._checked(state, FirstAction(*found))
+            name = self.name
+            projected = found[1]
+            for directive in directives:
+                if directive.predicate(state, name) or directive.predicate(projected, name):
+                    return self._checked(state, FirstAction(*found))
+        self._cells = found[2]
+        return ACTED, action, found[3], ()
+
+    def _checked(
+        self, state: Any, found: FirstAction | None
+    ) -> tuple[str, Task | None, Any, tuple[DirectiveEvent, ...]]:
+        """RSeekPlan from a found first action with RepairTasksIfNeeded (lines 12-33).
+
+        Restarts with the same state whenever a repair changed the task list, seeking the
+        first action of the new one (``found`` None), up to ``max_repairs`` times.
+        """
+        events: list[DirectiveEvent] = []
+        heeds = self.policy.heeds_directives
         for _ in range(self.max_repairs + 1):
-            if self._cells is None:
-                return Decision(self.name, IDLE, None, (), tuple(events), tick, task)
-            found = self._r_seek_plan(state)
             if found is None:
-                self._cells = None
-                return Decision(self.name, FAILED, None, (), tuple(events), tick, task)
-            action = found.action
-            if action is None:
-                self._cells = None
-                return Decision(self.name, IDLE, None, (), tuple(events), tick, task)
-            if checks and not heeds:
+                if self._cells is None:
+                    return IDLE, None, None, tuple(events)
+                found = self._r_seek_plan(state)
+                if found is None:
+                    self._cells = None
+                    return FAILED, None, None, tuple(events)
+                if found.action is None:
+                    self._cells = None
+                    return IDLE, None, None, tuple(events)
+            if not heeds:
                 self._record_ignored(state, found, events)
-            elif checks:
+            elif self.domain.directives:
                 outcome = self._repair_tasks_if_needed(state, found, events)
                 if outcome == ABANDONED:
                     self._cells = None
-                    return Decision(self.name, ABANDONED, None,
-                                    _chain(found.node) if record else (),
-                                    tuple(events), tick, task)
+                    return ABANDONED, None, found.node, tuple(events)
                 if isinstance(outcome, list):
                     self._cells = to_cells(outcome)
+                    found = None
                     continue
             self._cells = found.rest
-            return Decision(self.name, ACTED, action, _chain(found.node) if record else (),
-                            tuple(events), tick, task)
+            return ACTED, found.action, found.node, tuple(events)
         raise RepairLoopError(
             f"agent {self.name}: the repairs changed the task list {self.max_repairs} times in "
             f"one decision without settling; last events: "

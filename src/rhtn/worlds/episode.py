@@ -235,8 +235,10 @@ class _Play:
             outputs.emit(world.tick_record())
         if on_tick is not None:
             on_tick(world)
+        quiet = not (outputs.reads_decisions or self.timed)
+        turn = self._quick_turn if quiet else self._turn
         while not world.done:
-            world.play_tick(self._turn)
+            world.play_tick(turn)
             if outputs.wanted:
                 outputs.emit(world.tick_record())
             if on_tick is not None:
@@ -244,14 +246,23 @@ class _Play:
         return self._result()
 
     def _turn(self, i: int) -> None:
-        """Agent ``i``'s turn: one decision, executed; a new goal from the user followed."""
-        world = self.world
-        decision = self._decide(i, world.tick + 1)
+        """Agent ``i``'s turn: one decision, recorded where asked, and executed."""
+        decision = self._decide(i, self.world.tick + 1)
         self.outputs.decision(decision, self.domain.format_task)
-        if decision.status == ACTED:
-            world.act(i, decision.action[0])  # type: ignore[index]
-        elif decision.status == ABANDONED:
-            world.abandon(i, stopped=_stops(decision))
+        self._carry_out(i, decision.status, decision.action, _stops(decision))
+
+    def _quick_turn(self, i: int) -> None:
+        """Agent ``i``'s turn when nothing reads its decision: no Decision is built."""
+        self._carry_out(i, *self.agents[i].decide_action(self.world.state))
+
+    def _carry_out(self, i: int, status: str, action: Task | None, stop: bool) -> None:
+        """Execute agent ``i``'s decision (the move, or the abandonment); follow a new goal
+        the user gives it."""
+        world = self.world
+        if status == ACTED:
+            world.act(i, action[0])  # type: ignore[index]
+        elif status == ABANDONED:
+            world.abandon(i, stopped=stop)
         else:  # idle or failed: nothing left to pursue
             world.abandon(i)
         goal = world.state.goals[i]
