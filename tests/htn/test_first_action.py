@@ -43,6 +43,7 @@ def test_an_inapplicable_action_backtracks_to_the_next_method():
         d, 3, to_cells([("go", 10)]), 7, sys.maxsize)
     # "far" proposes hop, which is not applicable from 3: "near" steps instead.
     assert (action, projected, node[:2]) == (("step",), 4, (("step",), None))
+    assert rest[0] == ("go", 10) and rest[2] is None
     assert node[2][:2] == (("go", 10), "near")
     assert expansions == 4  # far, hop (refused), near, step
 
