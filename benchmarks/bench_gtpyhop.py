@@ -42,6 +42,7 @@ from typing import Any
 os.environ.setdefault("GTPYHOP_QUIET", "true")  # GTPyhop prints a banner on import
 
 import gtpyhop
+import rhtn
 import rhtn.gtpyhop as rg
 from rhtn import Adaptive, Agent
 from rhtn.rebel.decision import ABANDONED, ACTED
@@ -176,6 +177,114 @@ def offline_table(rows: list[dict[str, Any]]) -> str:
         lines.append(f"Speed-up per planned action against GTPyhop's {label}, over all "
                      f"{len(rows)} problems: min {min(speedups):.1f}x, median "
                      f"{statistics.median(speedups):.1f}x, max {max(speedups):.1f}x.")
+    return "\n".join(lines)
+
+
+WALKS = ((1, 10), (1, 100), (4, 25), (10, 50))
+"""Grid-walk problems: (UAVs, steps each) on gtpyhop_gridwalk's 1000 x 1000 grid."""
+
+
+def walk_problem(agents: int, steps: int, seed: int) -> tuple[list[tuple[int, int]], list[Any]]:
+    """Seeded start cells and goal cells ``steps`` away from them, one pair per UAV."""
+    rng = random.Random(seed * 1000 + agents * 100 + steps)
+    starts, goals = [], []
+    for _ in range(agents):
+        x, y = rng.randrange(300, 700), rng.randrange(300, 700)
+        dx = rng.randint(0, steps)
+        starts.append((x, y))
+        goals.append((x + rng.choice((-1, 1)) * dx, y + rng.choice((-1, 1)) * (steps - dx)))
+    return starts, goals
+
+
+def native_walk_domain() -> Any:
+    """The grid walk in rhtn's own API: the state a tuple of cells, one per UAV."""
+    from gtpyhop_gridwalk import distance, rigid, step_towards
+
+    domain = rhtn.Domain("grid walk")
+    moves = {"up": (0, -1), "down": (0, 1), "left": (-1, 0), "right": (1, 0)}
+    for name, (dx, dy) in moves.items():
+        def move(cells: tuple[Any, ...], agent: int, dx: int = dx, dy: int = dy) -> Any:
+            x, y = cells[agent]
+            x += dx
+            y += dy
+            if 0 <= x < rigid.width and 0 <= y < rigid.height:
+                return (*cells[:agent], (x, y), *cells[agent + 1:])
+            return None
+
+        domain.add_action(move, name=name)
+
+    def walk_distant(cells: tuple[Any, ...], agent: int, target: Any) -> Any:
+        cell = cells[agent]
+        if distance(cell, target) >= 2:
+            return [(step_towards(cell, target), agent), ("walk", agent, target)]
+        return None
+
+    def walk_close(cells: tuple[Any, ...], agent: int, target: Any) -> Any:
+        cell = cells[agent]
+        return [(step_towards(cell, target), agent)] if distance(cell, target) == 1 else None
+
+    def arrived(cells: tuple[Any, ...], agent: int, target: Any) -> Any:
+        return [] if cells[agent] == target else None
+
+    for method in (walk_distant, walk_close, arrived):
+        domain.add_method("walk", method)
+    return domain
+
+
+def gridwalk(repeat: int, seeds: int) -> list[dict[str, Any]]:
+    """Plan every walk with GTPyhop (recursive), rhtn.gtpyhop and rhtn's own API."""
+    with contextlib.redirect_stdout(io.StringIO()):
+        gtpyhop.set_verbose_level(0)
+        rg.set_verbose_level(0)
+        gtpyhop.set_recursive_planning("recursive_dfs")
+        theirs = importlib.import_module("gtpyhop_gridwalk")
+        ours = rg.import_unchanged("gtpyhop_gridwalk")
+    native = native_walk_domain()
+    rows = []
+    for agents, steps in WALKS:
+        for seed in range(seeds):
+            starts, goals = walk_problem(agents, steps, seed)
+            todo = [("walk", i, goal) for i, goal in enumerate(goals)]
+            their_state = gtpyhop.State("walk", loc=dict(enumerate(starts)))
+            our_state = rg.State("walk", loc=dict(enumerate(starts)))
+            gtpyhop.set_current_domain(theirs.the_domain)
+            timed = best_times({
+                "gtpyhop": lambda s=their_state, t=todo: gtpyhop.find_plan(s, t),
+                "rhtn.gtpyhop": lambda s=our_state, t=todo, d=ours.the_domain:
+                    rg.find_plan(s, t, domain=d),
+                "native": lambda s=tuple(starts), t=todo: rhtn.find_plan(native, s, t),
+            }, repeat)
+            reference = timed["gtpyhop"][1]
+            assert len(reference) == agents * steps, (agents, steps, seed)
+            for name, (_, plan) in timed.items():
+                assert plan == reference, (agents, steps, seed, name)
+            rows.append({"agents": agents, "steps": steps, "seed": seed,
+                         "actions": len(reference),
+                         **{name: seconds / len(reference)
+                            for name, (seconds, _) in timed.items()}})
+    return rows
+
+
+def gridwalk_table(rows: list[dict[str, Any]]) -> str:
+    """Markdown: per walk, µs per planned action three ways and the ratios."""
+    lines = ["| UAVs x steps | actions | GTPyhop recursive µs/action | rhtn.gtpyhop µs/action | "
+             "native rhtn µs/action | GTPyhop / rhtn.gtpyhop | rhtn.gtpyhop / native |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for agents, steps in WALKS:
+        group = [r for r in rows if (r["agents"], r["steps"]) == (agents, steps)]
+        mean = {k: statistics.fmean(r[k] for r in group)
+                for k in ("gtpyhop", "rhtn.gtpyhop", "native")}
+        lines.append(f"| {agents} x {steps} | {group[0]['actions']} | "
+                     f"{mean['gtpyhop'] * 1e6:.1f} | {mean['rhtn.gtpyhop'] * 1e6:.1f} | "
+                     f"{mean['native'] * 1e6:.1f} | "
+                     f"{mean['gtpyhop'] / mean['rhtn.gtpyhop']:.1f}x | "
+                     f"{mean['rhtn.gtpyhop'] / mean['native']:.2f}x |")
+    speedups = [r["gtpyhop"] / r["rhtn.gtpyhop"] for r in rows]
+    costs = [r["rhtn.gtpyhop"] / r["native"] for r in rows]
+    lines += ["", f"Over all {len(rows)} walks: rhtn.gtpyhop against GTPyhop's recursive "
+              f"strategy min {min(speedups):.1f}x, median {statistics.median(speedups):.1f}x; "
+              f"rhtn.gtpyhop's time over native rhtn's median {statistics.median(costs):.2f}x, "
+              f"max {max(costs):.2f}x."]
     return "\n".join(lines)
 
 
@@ -365,8 +474,10 @@ def _settle() -> None:
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print Markdown tables for BENCHMARKS.md."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--offline", action="store_true", help="blocks world only")
+    parser.add_argument("--offline", action="store_true", help="blocks world and grid walks only")
     parser.add_argument("--online", action="store_true", help="O-RESCHU only")
+    parser.add_argument("--gridwalk", action="store_true",
+                        help="blocks world and grid walks only (no IPC, no O-RESCHU)")
     parser.add_argument("--no-ipc", action="store_true",
                         help="skip gtpyhop-examples' IPC-2020 problems")
     parser.add_argument("--repeat", type=int, default=5, help="runs per problem (best taken)")
@@ -385,11 +496,14 @@ def main(argv: list[str] | None = None) -> None:
         rows = offline(args.repeat, tuple(args.sizes), args.seeds)
         print(offline_table(rows))
         print()
-        if not args.no_ipc:
+        _settle()
+        print(gridwalk_table(gridwalk(args.repeat, args.seeds)))
+        print()
+        if not args.no_ipc and not args.gridwalk:
             _settle()
             print(ipc_table(ipc(args.repeat)))
             print()
-    if not args.offline:
+    if not args.offline and not args.gridwalk:
         _settle()
         # Best of --repeat whole runs: the decisions are the same every time.
         runs = [online(tuple(args.ps), args.episodes) for _ in range(max(1, args.repeat // 2))]
