@@ -69,6 +69,12 @@ def to_tasks(items: Iterable[Any], where: str) -> list[Task]:
 
     Raises :class:`DomainError` naming ``where`` for an item that is neither.
     """
+    if type(items) is list:
+        for item in items:
+            if type(item) is not tuple or not item:
+                break
+        else:
+            return items[:]  # the usual todo list, tuples only: nothing to convert
     if isinstance(items, str | bytes) or not isinstance(items, Iterable):
         raise DomainError(f"{where} must be a list of tasks and goals, not {items!r}")
     out: list[Task] = []
@@ -110,10 +116,11 @@ def signature(gdomain: Any) -> tuple[Any, ...]:
 
     Functions compare by identity, so building and comparing this is cheap.
     """
+    tasks, unigoals = gdomain._task_method_dict, gdomain._unigoal_method_dict
     return (
         tuple(gdomain._action_dict.items()),
-        tuple((name, tuple(ms)) for name, ms in gdomain._task_method_dict.items()),
-        tuple((name, tuple(ms)) for name, ms in gdomain._unigoal_method_dict.items()),
+        tuple(tasks), tuple(map(tuple, tasks.values())),
+        tuple(unigoals), tuple(map(tuple, unigoals.values())),
         tuple(gdomain._multigoal_method_list),
         tuple(gdomain._directives),
         gdomain._repair_state,

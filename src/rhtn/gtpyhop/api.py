@@ -193,12 +193,13 @@ class Domain:
         return domain
 
     def _tables(self) -> search.Tables:
-        """The declarations as :mod:`rhtn.gtpyhop.search` reads them (after ``compiled``)."""
+        """The declarations as :mod:`rhtn.gtpyhop.search` reads them (rebuilt after changes)."""
         key = _settings.verify_goals
-        current = self._compiled[(key, False, False)][0]
+        current = signature(self)
         cached = self._search_tables.get(key)
-        if cached is not None and cached[0] is current:
+        if cached is not None and cached[0] == current:
             return cached[1]
+        self.compiled()  # raises what compiling raises (a reserved name declared)
         tables = search.Tables(self, key)
         self._search_tables[key] = (current, tables)
         return tables
@@ -222,15 +223,16 @@ class Domain:
         :class:`~rhtn.errors.BudgetExceeded` when they run out.
         """
         level = _settings.verbose
-        rdomain = self.compiled(echo=level >= 3)
+        tables = self._tables() if level < 2 else None
         tasks = to_tasks(todo_list, "the todo list given to find_plan")
         if level >= 1:
             print(f"FP> find_plan, verbose={level}:")
             print(f"    state = {getattr(state, '__name__', state)}")
             print(f"    todo_list = [{', '.join(map(format_item, tasks))}]")
-        if level >= 2:
+        if tables is None:
             tree = decompose(
-                rdomain, state, tasks, max_expansions=max_expansions, time_limit=time_limit
+                self.compiled(echo=level >= 3), state, tasks,
+                max_expansions=max_expansions, time_limit=time_limit,
             )
             plan = None if tree is None else tree.plan
             if tree is not None:
@@ -239,12 +241,12 @@ class Domain:
                     _print_tree(root, 1)
         else:
             try:
-                plan = search.plan(self._tables(), state, from_tasks(tasks),
-                                   max_expansions, time_limit)
+                plan = search.plan(tables, state, from_tasks(tasks), max_expansions, time_limit)
             except search.Unusual:
                 # A malformed item or result: the compiled domain raises its own error.
                 plan = rhtn_find_plan(
-                    rdomain, state, tasks, max_expansions=max_expansions, time_limit=time_limit
+                    self.compiled(), state, tasks,
+                    max_expansions=max_expansions, time_limit=time_limit,
                 )
         result: list[tuple[Any, ...]] | bool = False if plan is None else plan
         if level >= 1:

@@ -95,8 +95,10 @@ def plan(
     kinds = tables.kinds
     multigoal_methods = tables.multigoal_methods
     verify = tables.verify
-    max_expansions = check_max_expansions(max_expansions)
-    time_limit = check_time_limit(time_limit)
+    if max_expansions is not None:
+        max_expansions = check_max_expansions(max_expansions)
+    if time_limit is not None:
+        time_limit = check_time_limit(time_limit)
     budgeted = max_expansions is not None
     limit = max_expansions if max_expansions is not None else sys.maxsize
     started = time.perf_counter()

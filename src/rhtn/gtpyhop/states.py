@@ -30,6 +30,8 @@ from weakref import getweakrefcount
 _ATOMS = frozenset({str, int, float, bool, type(None), bytes, complex})
 """Immutable types whose values a copy may share with the original."""
 _ATOMS_OR_TUPLE = _ATOMS | {tuple}
+_TUPLES = frozenset({tuple})
+_chain = itertools.chain.from_iterable
 
 
 def copy_state(state: Any) -> Any:
@@ -51,9 +53,13 @@ def copy_state(state: Any) -> Any:
         kind = type(value)
         if kind in atoms:
             target[name] = value
-        elif kind is dict and atoms.issuperset(map(type, value.values())):
-            # The usual state variable, a dict of atoms, inline: a third of the time of
-            # going through _copy, which matters because every action pays for it.
+        elif kind is dict and (atoms.issuperset(map(type, value.values())) or (
+            _TUPLES.issuperset(map(type, value.values()))
+            and atoms.issuperset(map(type, _chain(value.values())))
+        )):
+            # The usual state variable, a dict of atoms or of tuples of atoms (cells),
+            # inline: a third of the time of going through _copy, which matters because
+            # every action pays for it. Both checks are one C-level pass.
             key = id(value)
             done = memo.get(key)
             if done is None:
@@ -149,7 +155,10 @@ def unshared(state: Any) -> bool:
             continue
         if kind is not dict or refcount(value) != _VAR_REFS:
             return False
-        if not atoms.issuperset(map(type, value.values())):
+        if not atoms.issuperset(map(type, value.values())) and not (
+            _TUPLES.issuperset(map(type, value.values()))
+            and atoms.issuperset(map(type, _chain(value.values())))
+        ):
             kinds = set(map(type, value.values()))
             if not kinds <= _ATOMS_OR_TUPLE or not all(
                 atoms.issuperset(map(type, item)) for item in value.values() if type(item) is tuple
