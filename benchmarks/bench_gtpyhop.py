@@ -137,7 +137,9 @@ def offline(repeat: int, sizes: tuple[int, ...], seeds: int) -> list[dict[str, A
                 gtpyhop.set_current_domain(their_domain)
                 runs: dict[str, Callable[[], Any]] = {
                     "rhtn": lambda s=our_state, t=our_todo, d=our_domain: rg.find_plan(
-                        s, t, domain=d)}
+                        s, t, domain=d),
+                    "compiled": lambda s=our_state, t=our_todo, d=our_domain: compiled_plan(
+                        d, s, t)}
                 for strategy in STRATEGIES:
                     runs[strategy] = _with_strategy(
                         strategy, lambda s=their_state, t=their_todo: gtpyhop.find_plan(s, t))
@@ -151,12 +153,20 @@ def offline(repeat: int, sizes: tuple[int, ...], seeds: int) -> list[dict[str, A
     return rows
 
 
+def compiled_plan(domain: Any, state: Any, todo: list[Any]) -> Any:
+    """What ``rhtn.gtpyhop.find_plan`` ran before issue 17: rhtn's general loop on the
+    compiled domain (the adapter's wrappers). Kept to measure the speed-up in one run."""
+    plan = rhtn.find_plan(domain.compiled(), state, rg.to_tasks(todo, "the todo list"))
+    return False if plan is None else plan
+
+
 def offline_table(rows: list[dict[str, Any]]) -> str:
     """Markdown: per domain and size, microseconds per planned action and the speed-ups."""
     lines = [
         "| domain | blocks | actions (mean) | GTPyhop recursive µs/action | GTPyhop iterative-bt "
-        "µs/action | rhtn µs/action | speed-up vs recursive | speed-up vs iterative-bt |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "µs/action | rhtn µs/action | speed-up vs recursive | speed-up vs iterative-bt | "
+        "compiled domain (before) µs/action | speed-up of the compiled domain vs recursive |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for example in DOMAINS:
         for n in sorted({r["blocks"] for r in rows}):
@@ -167,9 +177,15 @@ def offline_table(rows: list[dict[str, Any]]) -> str:
             itb = statistics.fmean(r["iterative_dfs_backtracking"] for r in group)
             ours = statistics.fmean(r["rhtn"] for r in group)
             acts = statistics.fmean(r["actions"] for r in group)
+            before = statistics.fmean(r["compiled"] for r in group)
             lines.append(f"| {example} | {n} | {acts:.0f} | {rec * 1e6:.1f} | {itb * 1e6:.1f} | "
-                         f"{ours * 1e6:.1f} | {rec / ours:.1f}x | {itb / ours:.1f}x |")
+                         f"{ours * 1e6:.1f} | {rec / ours:.1f}x | {itb / ours:.1f}x | "
+                         f"{before * 1e6:.1f} | {rec / before:.1f}x |")
     lines.append("")
+    speedups = [r["recursive_dfs"] / r["compiled"] for r in rows]
+    lines.append(f"Before (the compiled domain), against GTPyhop's recursive strategy, over "
+                 f"all {len(rows)} problems: min {min(speedups):.1f}x, median "
+                 f"{statistics.median(speedups):.1f}x.")
     for label, key in (("recursive strategy", lambda r: r["recursive_dfs"]),
                        ("faster backtracking strategy, problem by problem",
                         lambda r: min(r["recursive_dfs"], r["iterative_dfs_backtracking"]))):
@@ -253,6 +269,8 @@ def gridwalk(repeat: int, seeds: int) -> list[dict[str, Any]]:
                 "rhtn.gtpyhop": lambda s=our_state, t=todo, d=ours.the_domain:
                     rg.find_plan(s, t, domain=d),
                 "native": lambda s=tuple(starts), t=todo: rhtn.find_plan(native, s, t),
+                "compiled": lambda s=our_state, t=todo, d=ours.the_domain:
+                    compiled_plan(d, s, t),
             }, repeat)
             reference = timed["gtpyhop"][1]
             assert len(reference) == agents * steps, (agents, steps, seed)
@@ -268,23 +286,27 @@ def gridwalk(repeat: int, seeds: int) -> list[dict[str, Any]]:
 def gridwalk_table(rows: list[dict[str, Any]]) -> str:
     """Markdown: per walk, µs per planned action three ways and the ratios."""
     lines = ["| UAVs x steps | actions | GTPyhop recursive µs/action | rhtn.gtpyhop µs/action | "
-             "native rhtn µs/action | GTPyhop / rhtn.gtpyhop | rhtn.gtpyhop / native |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+             "native rhtn µs/action | GTPyhop / rhtn.gtpyhop | rhtn.gtpyhop / native | "
+             "compiled domain (before) µs/action | GTPyhop / compiled |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for agents, steps in WALKS:
         group = [r for r in rows if (r["agents"], r["steps"]) == (agents, steps)]
         mean = {k: statistics.fmean(r[k] for r in group)
-                for k in ("gtpyhop", "rhtn.gtpyhop", "native")}
+                for k in ("gtpyhop", "rhtn.gtpyhop", "native", "compiled")}
         lines.append(f"| {agents} x {steps} | {group[0]['actions']} | "
                      f"{mean['gtpyhop'] * 1e6:.1f} | {mean['rhtn.gtpyhop'] * 1e6:.1f} | "
                      f"{mean['native'] * 1e6:.1f} | "
                      f"{mean['gtpyhop'] / mean['rhtn.gtpyhop']:.1f}x | "
-                     f"{mean['rhtn.gtpyhop'] / mean['native']:.2f}x |")
+                     f"{mean['rhtn.gtpyhop'] / mean['native']:.2f}x | "
+                     f"{mean['compiled'] * 1e6:.1f} | {mean['gtpyhop'] / mean['compiled']:.1f}x |")
     speedups = [r["gtpyhop"] / r["rhtn.gtpyhop"] for r in rows]
     costs = [r["rhtn.gtpyhop"] / r["native"] for r in rows]
     lines += ["", f"Over all {len(rows)} walks: rhtn.gtpyhop against GTPyhop's recursive "
               f"strategy min {min(speedups):.1f}x, median {statistics.median(speedups):.1f}x; "
               f"rhtn.gtpyhop's time over native rhtn's median {statistics.median(costs):.2f}x, "
-              f"max {max(costs):.2f}x."]
+              f"max {max(costs):.2f}x. Before (the compiled domain): against GTPyhop min "
+              f"{min(r['gtpyhop'] / r['compiled'] for r in rows):.1f}x, over native median "
+              f"{statistics.median(r['compiled'] / r['native'] for r in rows):.2f}x."]
     return "\n".join(lines)
 
 

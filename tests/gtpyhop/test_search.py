@@ -197,3 +197,45 @@ def test_a_method_result_with_lists_is_normalised_and_planned(domain):
     state = State("s", loc={"a": 0})
     tables = search.Tables(domain, True)
     assert search.plan(tables, state, [("go",)]) == [("move", "a", 1), ("move", "a", 2)]
+
+
+def test_the_benchmarks_grid_walks_plan_as_gtpyhop_2_0_2_and_rhtns_own_api(monkeypatch):
+    gtpyhop_202 = pytest.importorskip("gtpyhop")
+    import importlib
+    import sys
+    from pathlib import Path
+
+    import rhtn
+
+    monkeypatch.setenv("GTPYHOP_QUIET", "true")
+    monkeypatch.syspath_prepend(str(Path(__file__).parents[2] / "benchmarks"))
+    limit = sys.getrecursionlimit()
+    with contextlib.redirect_stdout(io.StringIO()):
+        bench = importlib.import_module("bench_gtpyhop")
+        theirs = importlib.import_module("gtpyhop_gridwalk")
+        ours = gtpyhop.import_unchanged("gtpyhop_gridwalk")
+    native = bench.native_walk_domain()
+    main = importlib.import_module("gtpyhop.main")
+    strategy, verbose = main._current_seek_plan, main.verbose
+    current = gtpyhop_202.get_current_domain()
+    try:
+        sys.setrecursionlimit(max(limit, 20_000))
+        main.verbose = 0
+        gtpyhop_202.set_current_domain(theirs.the_domain)
+        with contextlib.redirect_stdout(io.StringIO()):
+            gtpyhop_202.set_recursive_planning(True)
+        for agents, steps in bench.WALKS:
+            for seed in range(2):
+                starts, goals = bench.walk_problem(agents, steps, seed)
+                todo = [("walk", i, goal) for i, goal in enumerate(goals)]
+                expected = gtpyhop_202.find_plan(
+                    gtpyhop_202.State("w", loc=dict(enumerate(starts))), todo)
+                assert len(expected) == agents * steps
+                state = State("w", loc=dict(enumerate(starts)))
+                assert gtpyhop.find_plan(state, todo, domain=ours.the_domain) == expected
+                assert rhtn.find_plan(native, tuple(starts), todo) == expected
+                assert state.loc == dict(enumerate(starts))
+    finally:
+        sys.setrecursionlimit(limit)
+        main._current_seek_plan, main.verbose = strategy, verbose
+        main.current_domain = current
