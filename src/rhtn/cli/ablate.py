@@ -22,9 +22,11 @@ HELP = (
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``rhtn ablate``."""
     from rhtn.lab.replicates import DEFAULT_REPLICATES
+    from rhtn.worlds.registry import WORLDS
 
     parser.add_argument(
-        "--world", default="all", help="oreschu, monster, a comma-separated list, or all (default)"
+        "--world", default="all",
+        help=f"{', '.join(WORLDS)}, a comma-separated list, or all (default)",
     )
     parser.add_argument(
         "--replicates", type=int, default=DEFAULT_REPLICATES, metavar="R",

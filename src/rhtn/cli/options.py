@@ -33,9 +33,16 @@ def add_beyond_paper_options(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--energy-directive", action="store_true",
-        help="oreschu only: a hard 'keep enough energy to reach the destination' directive, "
-        "the red-zone one made soft",
+        help=f"{' and '.join(w.name for w in _having('energy_directive'))} only: a hard "
+        "'keep enough energy to reach the destination' directive, the red-zone one made soft",
     )
+
+
+def _having(setting: str) -> list[Any]:
+    """The registry's worlds whose configuration has ``setting``, in the registry's order."""
+    from rhtn.worlds.registry import WORLDS
+
+    return [info for info in WORLDS.values() if setting in info.config.field_names()]
 
 
 def beyond_paper_options(
@@ -60,8 +67,7 @@ def beyond_paper_options(
         options.update(gap_setting(world, args.gap))
     if args.energy_directive:
         if "energy_directive" not in WORLDS.named(world).config.field_names():
-            having = [i.title for i in WORLDS.values()
-                      if "energy_directive" in i.config.field_names()]
+            having = [i.title for i in _having("energy_directive")]
             raise ConfigError(
                 f"--energy-directive is an {' or '.join(having)} option, not a "
                 f"{WORLDS.named(world).title} one"

@@ -25,16 +25,17 @@ HELP = "Draw an episode: one tick as a PNG (--out), the whole episode as a GIF (
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Declare ``rhtn render``'s arguments: the worlds are the registry's."""
+    """Declare ``rhtn render``'s arguments: the worlds and variants are the registries'."""
     from rhtn.worlds.registry import WORLDS
+    from rhtn.worlds.variants import DEFAULT_VARIANT, VARIANTS
 
     parser.add_argument(
         "world", nargs="?", metavar="WORLD",
         help=f"{' or '.join(WORLDS)} (or use --from-trace)",
     )
     parser.add_argument(
-        "--agent", default="adaptive",
-        help="compliant, nonadaptive, adaptive, adaptive-plan or adaptive-wait",
+        "--agent", default=DEFAULT_VARIANT,
+        help=f"{', '.join(VARIANTS)} (default {DEFAULT_VARIANT})",
     )
     parser.add_argument("--p", type=float, default=0.0, help="hazard respawn probability")
     parser.add_argument("--seed", type=int, default=0, help="the episode's seed")

@@ -17,8 +17,11 @@ HELP = (
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``rhtn reproduce``."""
+    from rhtn.lab.extended import ARMS
     from rhtn.lab.replicates import DEFAULT_REPLICATES
+    from rhtn.worlds.variants import EXTENDED
 
+    beyond = ", ".join([*EXTENDED, *(arm.title for arm in ARMS if arm.overrides())])
     parser.add_argument(
         "--out", default="results", metavar="DIR", help="results directory (default results)"
     )
@@ -35,9 +38,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--extended",
         action="store_true",
-        help="also run every variant beyond the paper (adaptive-plan, adaptive-wait, "
-        "lookahead 3, wind 0.1) on the paper's grid into DIR/extended, time their "
-        "decisions, and add a 'Beyond the paper' section to the report",
+        help=f"also run every variant and option beyond the paper ({beyond}) on the "
+        "paper's grid into DIR/extended, time their decisions, and add a 'Beyond the "
+        "paper' section to the report",
     )
     add_set_argument(parser)
     add_backend_arguments(parser)

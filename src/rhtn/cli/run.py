@@ -22,18 +22,20 @@ HELP = "Play one episode of a world with an agent variant and print its measures
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Declare ``rhtn run``'s arguments: the worlds and variants are the registries'."""
+    from rhtn.worlds.patience import DEFAULT_PATIENCE
     from rhtn.worlds.registry import WORLDS
-    from rhtn.worlds.variants import VARIANTS
+    from rhtn.worlds.variants import ADAPTIVE_WAIT, DEFAULT_VARIANT, VARIANTS
 
     parser.add_argument("world", choices=tuple(WORLDS), help="the task domain")
     parser.add_argument(
-        "--agent", default="adaptive", choices=tuple(VARIANTS),
-        help="the agent variant (default adaptive)",
+        "--agent", default=DEFAULT_VARIANT, choices=tuple(VARIANTS),
+        help=f"the agent variant (default {DEFAULT_VARIANT})",
     )
     add_beyond_paper_options(parser)
     parser.add_argument(
         "--patience", type=int, default=None, metavar="TICKS",
-        help="adaptive-wait: most ticks it waits beside a covered goal (default 20)",
+        help=f"{ADAPTIVE_WAIT.name}: most ticks it waits beside a covered goal "
+        f"(default {DEFAULT_PATIENCE})",
     )
     parser.add_argument(
         "--p", type=float, default=0.0,

@@ -44,7 +44,7 @@ from rhtn.rebel.decision import ABANDONED, ACTED, Decision
 from rhtn.rebel.policies import Policy, PolicyLike
 from rhtn.worlds.simulator import GridWorld
 from rhtn.worlds.strategies import Strategy
-from rhtn.worlds.variants import choose
+from rhtn.worlds.variants import DEFAULT_VARIANT, careful_variants, choose
 
 REPAIRED = _decision.REPAIRED
 """An intervention that replaced the proposed move by the repair's."""
@@ -101,7 +101,7 @@ def shield_policy(policy: PolicyLike) -> tuple[Policy, Strategy]:
     if not chosen.policy.heeds_directives:
         raise ConfigError(
             f"a shield with the {chosen.name} policy would let every action through; "
-            f"choose 'adaptive' or 'nonadaptive'"
+            f"choose one that heeds directives: {', '.join(careful_variants())}"
         )
     return chosen.policy, chosen.strategy
 
@@ -277,13 +277,13 @@ class DirectiveShield(_Shield, gymnasium.Wrapper, gymnasium.utils.RecordConstruc
     []
     """
 
-    def __new__(cls, env: Any = None, policy: PolicyLike = "adaptive") -> Any:
+    def __new__(cls, env: Any = None, policy: PolicyLike = DEFAULT_VARIANT) -> Any:
         # No env: unpickling, which restores the attributes itself.
         if env is not None and not isinstance(env, gymnasium.Env):
             return ParallelDirectiveShield(env, policy)
         return super().__new__(cls)
 
-    def __init__(self, env: gymnasium.Env, policy: PolicyLike = "adaptive") -> None:
+    def __init__(self, env: gymnasium.Env, policy: PolicyLike = DEFAULT_VARIANT) -> None:
         # Recorded so that the env's spec can recreate the shield (gymnasium.make, check_env).
         gymnasium.utils.RecordConstructorArgs.__init__(self, policy=policy)
         gymnasium.Wrapper.__init__(self, env)
@@ -312,7 +312,7 @@ class ParallelDirectiveShield(_Shield, BaseParallelWrapper):
     ``infos[agent]["shield"]`` lists that agent's interventions in the step.
     """
 
-    def __init__(self, env: ParallelEnv, policy: PolicyLike = "adaptive") -> None:
+    def __init__(self, env: ParallelEnv, policy: PolicyLike = DEFAULT_VARIANT) -> None:
         BaseParallelWrapper.__init__(self, env)
         self._attach(env, policy)
 

@@ -31,7 +31,7 @@ from rhtn.envs.driver import WorldDriver, move_of
 from rhtn.envs.observations import layer_space
 from rhtn.envs.rendering import RENDER_MODES, check_render_mode, render
 from rhtn.worlds.grid import MOVES
-from rhtn.worlds.registry import WorldInfo, world_named
+from rhtn.worlds.registry import DEFAULT_WORLD, WorldInfo, world_named
 from rhtn.worlds.simulator import ACTIVE
 
 SEED_BOUND = 2**31
@@ -68,7 +68,7 @@ class WorldEnv(gymnasium.Env):
 
     def __init__(
         self,
-        world: str = "oreschu",
+        world: str = DEFAULT_WORLD,
         render_mode: str | None = None,
         cell_px: int = 24,
         goal_reward: float = 1.0,

@@ -252,6 +252,9 @@ MONSTER = WorldInfo(
 BUILTIN_WORLDS: tuple[WorldInfo, ...] = (ORESCHU, MONSTER)
 """rhtn's own worlds, in the order the report shows them."""
 
+DEFAULT_WORLD: str = ORESCHU.name
+"""The world an environment plays when none is named: O-RESCHU, the paper's first."""
+
 PAPER_WORLDS: tuple[str, ...] = tuple(info.name for info in BUILTIN_WORLDS if info.paper)
 """The names of the paper's worlds (:attr:`WorldInfo.paper`), in the order the report
 shows them; read from rhtn's own entries, so a broken plugin cannot fail the import."""
