@@ -151,3 +151,28 @@ def test_a_broken_plugin_is_one_line_naming_its_entry_point(plugin, tmp_path):
     assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
     assert "entry point mars = rhtn_no_such_world:MARS (group rhtn.worlds of rhtn-broken)" \
         in proc.stderr
+
+
+def test_the_extended_experiment_and_the_ablation_take_the_plugin_world(plugin, tmp_path):
+    from rhtn.lab.ablation import run_ablation, write_ablation
+    from rhtn.lab.extended import ARMS, extended_section, run_extended
+    from rhtn.lab.grid import Grid
+
+    def small(arm, seed):
+        return Grid(("oreschu", "wildfire"), arm.agents, (0.0, 0.3), 2, seed)
+
+    assert "adaptive-hold" in ARMS[0].agents  # the arms read the registry when asked
+    run_extended(tmp_path / "ext", arms=ARMS, grid_of=small, backend="serial")
+    text = "\n".join(extended_section(tmp_path / "ext"))
+    assert "### WILDFIRE" in text and "| lookahead 3 | adaptive-hold |" in text
+    wildfire = text.split("### WILDFIRE", 1)[1].split("###", 1)[0]
+    assert "wind q = 0.1" not in wildfire  # it has no wind: it sits that arm out
+    assert "| WILDFIRE | adaptive-plan: more goals than adaptive |" in text
+
+    def grid(worlds, seed):
+        return Grid(worlds, ("compliant", "adaptive"), (0.0,), 1, seed)
+
+    run_ablation(tmp_path / "abl", worlds=("wildfire",), replicates=1, grid=grid,
+                 backend="serial")
+    report, *_ = write_ablation(tmp_path / "abl", 1, ("wildfire",), grid=grid)
+    assert "## WILDFIRE: pooled means" in report.read_text()

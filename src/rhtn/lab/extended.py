@@ -25,14 +25,16 @@ the report reads the mean time per decision from there.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
+from rhtn.errors import ConfigError
 from rhtn.lab.grid import PAPER_EPISODES, PAPER_PROBABILITIES, Grid, world_seed
 from rhtn.lab.measures import measure_label, measures_of, world_title
 from rhtn.lab.stats import Cell, Summary, mean_ci, summarise
@@ -82,6 +84,14 @@ class Arm:
             return self.chosen
         return careful_variants() if self.careful_only else tuple(VARIANTS)
 
+    def runs_in(self, world: str) -> bool:
+        """True when ``world`` has every world setting the arm changes (a world without
+        wind, such as a plugin's, sits the wind arm out rather than run it windless)."""
+        from rhtn.worlds.registry import world_named
+
+        settings = world_named(world).config.field_names()
+        return all(name in settings for name in self.overrides() if name != "lookahead")
+
     def overrides(self) -> dict[str, Any]:
         """The episode keywords of this arm (none at the paper's values)."""
         options: dict[str, Any] = {}
@@ -107,6 +117,23 @@ def arm_grid(arm: Arm, base_seed: int = 0, *, worlds: Sequence[str] = PAPER_WORL
     return Grid(tuple(worlds), arm.agents, tuple(probabilities), episodes, base_seed)
 
 
+def _arm_grids(arms: Sequence[Arm], base_seed: int,
+               grid_of: Callable[[Arm, int], Grid]) -> Iterator[tuple[Arm, Grid]]:
+    """Each arm with its grid, less the worlds it does not run in (:meth:`Arm.runs_in`).
+
+    Raises :class:`ConfigError` for an arm that runs in no world of its grid.
+    """
+    for arm in arms:
+        grid = grid_of(arm, base_seed)
+        worlds = tuple(w for w in grid.worlds if arm.runs_in(w))
+        if not worlds:
+            raise ConfigError(
+                f"the arm {arm.label} runs in none of the worlds {', '.join(grid.worlds)}: "
+                f"none has the settings {', '.join(arm.overrides())}; leave the arm out"
+            )
+        yield arm, dataclasses.replace(grid, worlds=worlds)
+
+
 def run_extended(
     out: str | Path,
     base_seed: int = 0,
@@ -127,8 +154,7 @@ def run_extended(
 
     grid_of = grid_of or arm_grid  # looked up now, so a test can put a small grid in
     results = []
-    for arm in arms:
-        grid = grid_of(arm, base_seed)
+    for arm, grid in _arm_grids(arms, base_seed, grid_of):
         overrides = {world: arm.overrides() for world in grid.worlds}
         results.append(run_sweep(grid, Path(out) / EXTENDED_DIR / arm.label,
                                  overrides=overrides, stream=stream, **sweep_options))
@@ -154,8 +180,7 @@ def time_decisions(
 
     grid_of = grid_of or arm_grid
     table: dict[str, Any] = {"episodes_per_p": episodes, "cpus": os.cpu_count(), "arms": {}}
-    for arm in arms:
-        grid = grid_of(arm, base_seed)
+    for arm, grid in _arm_grids(arms, base_seed, grid_of):
         per_world: dict[str, Any] = {}
         for world in grid.worlds:
             seeds = [world_seed(base_seed, world, k) for k in range(min(episodes,

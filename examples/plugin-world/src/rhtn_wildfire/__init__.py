@@ -17,7 +17,8 @@ WILDFIRE = WorldInfo(
     title="WILDFIRE",
     domain=wildfire_domain,
     measures=(
-        Measure("goals", "destinations reached per episode (of {bound})", lambda c: c.agents),
+        Measure("goals", "destinations reached per episode (of {bound})", lambda c: c.agents,
+                score=+1),
         Measure("lost", "UAVs lost to the fire per episode (of {bound})", lambda c: c.agents),
         Measure("burning", "cells burning at the end (of {bound})", lambda c: c.fires),
         Measure("discrepancies", "D-discrepancies per episode"),
