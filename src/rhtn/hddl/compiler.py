@@ -196,6 +196,7 @@ class _Compiler:
             predicate_types={},
             _indexes={},
             indexed=index_static,
+            initial={p: frozenset(facts[p]) for p in table},
         )
         layout.predicate_types = {
             p.name: tuple(frozenset(layout.objects_of(q.types)) for q in p.parameters)

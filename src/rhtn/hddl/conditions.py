@@ -18,7 +18,7 @@ kinds of closure come out of here:
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from itertools import product
 from operator import itemgetter
 from typing import Any
@@ -57,6 +57,8 @@ class Layout:
             its declared type admits (to know when a binding needs a type check).
         indexed: whether static atoms are enumerated through an index on their bound
             arguments (True) or by scanning their facts (False, to measure the index).
+        initial: dynamic predicate -> its facts in the initial state, from which the
+            matcher estimates how many facts an atom matches (see :meth:`fanout`).
     """
 
     table: dict[str, int]
@@ -66,12 +68,33 @@ class Layout:
     predicate_types: dict[str, tuple[frozenset[int], ...]]
     _indexes: dict[tuple[str, tuple[int, ...]], dict[tuple[int, ...], list[tuple[int, ...]]]]
     indexed: bool = True
+    initial: dict[str, frozenset[tuple[int, ...]]] = field(default_factory=dict)
+    _fanouts: dict[tuple[str, tuple[int, ...]], float] = field(default_factory=dict)
 
     def objects_of(self, types: Sequence[str]) -> tuple[int, ...]:
         """The ids of the objects of any of ``types`` (an either-type), without repeats."""
         if len(types) == 1:
             return self.of_type.get(types[0], ())
         return tuple(dict.fromkeys(o for t in types for o in self.of_type.get(t, ())))
+
+    def fanout(self, predicate: str, bound: tuple[int, ...]) -> float:
+        """About how many facts of ``predicate`` match once positions ``bound`` are known.
+
+        The facts per distinct value of those positions: exact for a static predicate,
+        from the initial state for a dynamic one (and at least 1 there, since actions
+        add facts as the search goes).
+        """
+        key = (predicate, bound)
+        estimate = self._fanouts.get(key)
+        if estimate is None:
+            static = predicate in self.static
+            facts = self.static[predicate] if static else self.initial.get(predicate, ())
+            keys = {tuple(f[i] for i in bound) for f in facts}
+            estimate = len(facts) / len(keys) if keys else 0.0
+            if not static:
+                estimate = max(estimate, 1.0)
+            self._fanouts[key] = estimate
+        return estimate
 
     def static_index(
         self, predicate: str, bound: tuple[int, ...]
@@ -331,9 +354,10 @@ def _as_test(formula: Formula, slots: dict[str, int], layout: Layout) -> Test:
 
 
 def _best_atom(pending: list[Formula], slots: dict[str, int], layout: Layout) -> Atom | None:
-    """The positive atom to enumerate next: static before dynamic, most arguments bound."""
+    """The positive atom to enumerate next: the fewest facts expected to match (see
+    :meth:`Layout.fanout`), then static before dynamic, then most arguments bound."""
     best: Atom | None = None
-    best_key: tuple[int, int] | None = None
+    best_key: tuple[float, int, int] | None = None
     for f in pending:
         if not isinstance(f, Atom):
             continue
@@ -341,7 +365,9 @@ def _best_atom(pending: list[Formula], slots: dict[str, int], layout: Layout) ->
         if not free:
             continue
         bound = len(f.args) - len(set(free))
-        key = (0 if f.predicate in layout.static else 1, -bound)
+        positions = tuple(i for i, t in enumerate(f.args) if not is_variable(t) or t in slots)
+        key = (layout.fanout(f.predicate, positions),
+               0 if f.predicate in layout.static else 1, -bound)
         if best_key is None or key < best_key:
             best, best_key = f, key
     return best
