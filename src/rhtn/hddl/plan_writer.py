@@ -13,13 +13,15 @@ The primitive actions come first, numbered from 0 in the order they run; then ``
 with the ids of the problem's top tasks; then one line per decomposition, ``id task args
 -> method child-ids``, in the order of the tree (parents before children). The
 compiler's synthetic tasks never appear: ``__top__``'s children are the roots,
-``__goal__`` is left out, and a binder task gives way to the action it bound.
+``__goal__`` and the goal checkpoints are left out, and a binder task gives way to the
+action it bound.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator
 
+from rhtn.hddl.checkpoints import CHECKPOINT_PREFIX
 from rhtn.hddl.compiler import BINDER_PREFIX, GOAL, TOP
 from rhtn.hddl.problem import Problem
 from rhtn.htn.planner import Decomposition, TreeNode
@@ -62,7 +64,7 @@ def plan_text(problem: Problem, decomposition: Decomposition) -> str:
             actions.append(f"{len(actions)} {problem.name_task(child.task)}")
             continue
         name = child.task[0]
-        if name == GOAL:
+        if name == GOAL or name.startswith(CHECKPOINT_PREFIX):
             continue
         if name == TOP or name.startswith(BINDER_PREFIX):
             stack.append((child, None, -1, [], iter(child.children)))

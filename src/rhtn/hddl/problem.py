@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from rhtn.errors import HDDLError
+from rhtn.hddl.checkpoints import add_checkpoints
 from rhtn.hddl.compiler import State, compile_problem, is_synthetic
 from rhtn.hddl.conditions import Layout
 from rhtn.hddl.model import Atom, DomainModel, Formula, ProblemModel
@@ -74,15 +75,24 @@ def parse_problem(
     """Read an HDDL problem of ``domain`` (a :class:`DomainModel`) and compile it.
 
     ``options`` are :func:`~rhtn.hddl.compiler.compile_problem`'s switches
-    (``dejavu=False`` and the like, to measure what each buys).
+    (``dejavu=False`` and the like, to measure what each buys) and ``checkpoints`` (see
+    :func:`build`).
     """
     model = read_problem(text, domain, filename)
     return build(domain, model, **options)
 
 
-def build(domain: DomainModel, model: ProblemModel, **options: bool) -> Problem:
-    """Compile read models into a :class:`Problem` (``options`` as :func:`parse_problem`)."""
+def build(
+    domain: DomainModel, model: ProblemModel, *, checkpoints: bool = True, **options: bool
+) -> Problem:
+    """Compile read models into a :class:`Problem` (``options`` as :func:`parse_problem`).
+
+    ``checkpoints=False`` leaves out the goal checkpoints between the top-level tasks
+    (:mod:`rhtn.hddl.checkpoints`), to measure what they buy.
+    """
     compiled = compile_problem(domain, model, **options)
+    if checkpoints:
+        add_checkpoints(compiled.domain, domain, model, compiled.layout, compiled.objects)
     return Problem(domain, model, compiled.domain, compiled.state, compiled.tasks,
                    model.goal, compiled.objects, compiled.layout)
 
