@@ -164,7 +164,12 @@ def plan(
                 expansions += 1
                 if expansions > limit:
                     raise _out_of_expansions(limit, started)
-                check_unigoal(state, *item[1:])
+                try:  # check_unigoal, inline; called only to raise its error
+                    verified = state.__dict__[item[2]].get(item[3]) == item[4]
+                except (KeyError, AttributeError):
+                    verified = False
+                if not verified:
+                    check_unigoal(state, *item[1:])
                 cells = rest
                 continue
             else:
