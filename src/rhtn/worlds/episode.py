@@ -235,8 +235,7 @@ class _Play:
             outputs.emit(world.tick_record())
         if on_tick is not None:
             on_tick(world)
-        quiet = not (outputs.reads_decisions or self.timed)
-        turn = self._quick_turn if quiet else self._turn
+        turn = self._turn if outputs.reads_decisions else self._quick_turn
         while not world.done:
             world.play_tick(turn)
             if outputs.wanted:
@@ -253,7 +252,15 @@ class _Play:
 
     def _quick_turn(self, i: int) -> None:
         """Agent ``i``'s turn when nothing reads its decision: no Decision is built."""
-        self._carry_out(i, *self.agents[i].decide_action(self.world.state))
+        agent = self.agents[i]
+        if not self.timed:
+            self._carry_out(i, *agent.decide_action(self.world.state))
+            return
+        started = time.perf_counter()
+        outcome = agent.decide_action(self.world.state)
+        self.deciding += time.perf_counter() - started
+        self.decided += 1
+        self._carry_out(i, *outcome)
 
     def _carry_out(self, i: int, status: str, action: Task | None, stop: bool) -> None:
         """Execute agent ``i``'s decision (the move, or the abandonment); follow a new goal

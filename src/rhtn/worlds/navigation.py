@@ -35,7 +35,14 @@ from rhtn.rebel.directives import Directive, Discrepancy
 from rhtn.rebel.repairs import Abandon, Repair
 from rhtn.worlds.goals import goal_name
 from rhtn.worlds.grid import DELTAS, STEPS, Board, Cell, GridState, manhattan, step_towards
-from rhtn.worlds.readings import PATH, NavigationReadings, ReadingMemory, tie_order
+from rhtn.worlds.readings import (
+    LARGER,
+    PATH,
+    NavigationReadings,
+    ReadingMemory,
+    tie_order,
+    vertical_first,
+)
 from rhtn.worlds.wind import windy_move
 
 _DEFAULT_READINGS = NavigationReadings()
@@ -88,23 +95,39 @@ def reach_methods(
 ) -> tuple[Callable[..., list[Task] | None], Callable[..., list[Task] | None]]:
     """``navigate_distant`` and ``navigate_close`` whose steps follow step order ``order``.
 
-    ``memory`` holds each agent's draw of the tick, for ``step_order=random``.
+    ``memory`` holds each agent's draw of the tick, for ``step_order=random``. Every
+    decision of every agent calls one of them, so they compute the distance and the
+    step inline (the default order's rule, :func:`~rhtn.worlds.grid.step_towards`'s,
+    written out; the other orders ask :func:`~rhtn.worlds.readings.vertical_first`).
     """
+    larger = order == LARGER
 
     def distant(state: GridState, agent: int, goal: int) -> list[Task] | None:
-        cell = state.cells[agent]
-        target = state.board.goal_cells[goal]
-        if manhattan(cell, target) < 2:
+        x, y = state.cells[agent]
+        gx, gy = state.board.goal_cells[goal]
+        dx = gx - x
+        dy = gy - y
+        ax = dx if dx >= 0 else -dx
+        ay = dy if dy >= 0 else -dy
+        if ax + ay < 2:
             return None
-        move = step_towards(cell, target, order, memory.order_draw(agent))
-        return [(move, agent), ("reach", agent, goal)]
+        if dy and (not dx or (
+            ay >= ax if larger else vertical_first(order, (x, y), dx, dy,
+                                                   memory.order_draw(agent))
+        )):
+            return [("down" if dy > 0 else "up", agent), ("reach", agent, goal)]
+        return [("right" if dx > 0 else "left", agent), ("reach", agent, goal)]
 
     def close(state: GridState, agent: int, goal: int) -> list[Task] | None:
-        cell = state.cells[agent]
-        target = state.board.goal_cells[goal]
-        if manhattan(cell, target) != 1:
-            return None
-        return [(step_towards(cell, target), agent)]
+        x, y = state.cells[agent]
+        gx, gy = state.board.goal_cells[goal]
+        dx = gx - x
+        dy = gy - y
+        if dx == 0 and (dy == 1 or dy == -1):
+            return [("down" if dy > 0 else "up", agent)]
+        if dy == 0 and (dx == 1 or dx == -1):
+            return [("right" if dx > 0 else "left", agent)]
+        return None
 
     distant.__doc__ = navigate_distant.__doc__
     close.__doc__ = navigate_close.__doc__
