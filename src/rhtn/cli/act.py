@@ -18,10 +18,11 @@ import json
 from typing import Any
 
 from rhtn.errors import ConfigError, RhtnError
+from rhtn.rebel.decision import ABANDONED, FAILED
 
 HELP = "Run an agent online on an HDDL problem with directives and events; print its decisions."
 
-SHOWN = ("abandoned", "failed")
+SHOWN = (ABANDONED, FAILED)
 """Decision statuses printed even without a refusal: the ones that drop a task."""
 
 

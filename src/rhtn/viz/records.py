@@ -20,11 +20,13 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from rhtn.limits import MAX_GRID_SIDE, MAX_TRACE_BYTES, MAX_TRACE_DEPTH
-from rhtn.rebel.decision import RESPONSES
+from rhtn.rebel.decision import ABANDONED, ACTED, FAILED, IDLE, RESPONSES
 from rhtn.rebel.trace import TRACE_VERSION, TraceError, iter_numbered
+from rhtn.worlds.simulator import ACTIVE, DEAD, REACHED, STOPPED
 
-AGENT_STATUSES = ("active", "reached", "abandoned", "stopped", "dead")
-DECISION_STATUSES = ("acted", "idle", "abandoned", "failed")
+# The statuses are the simulator's and the decision's own (one "abandoned" for both).
+AGENT_STATUSES = (ACTIVE, REACHED, ABANDONED, STOPPED, DEAD)
+DECISION_STATUSES = (ACTED, IDLE, ABANDONED, FAILED)
 EVENT_KINDS = ("immediate", "projected")
 EVENT_RESPONSES = RESPONSES
 EVENT_FIELDS = (
