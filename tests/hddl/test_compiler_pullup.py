@@ -133,3 +133,76 @@ def test_what_every_method_of_a_later_task_needs_is_pulled_up():
     off = run(parse_problem(text, domain, pullup=False))
     assert on[0] == off[0] == ["warm_up", "paint c", "seal c"]
     assert (on[1], off[1]) == (6, 14)
+
+
+HANDS = """
+(define (domain Hands)
+  (:requirements :typing :hierarchy)
+  (:types thing hand)
+  (:predicates (near ?h - hand ?x - thing) (held ?x - thing))
+  (:task pair :parameters (?a ?b - thing))
+  (:task take :parameters (?x - thing))
+  (:method m-pair
+    :parameters (?a ?b - thing)
+    :task (pair ?a ?b)
+    :ordered-subtasks (and (take ?a) (take ?b)))
+  (:method m-take
+    :parameters (?x - thing ?h - hand)
+    :task (take ?x)
+    :ordered-subtasks (grab ?h ?x))
+  (:action grab :parameters (?h - hand ?x - thing) :precondition (near ?h ?x)
+    :effect (held ?x)))
+"""
+
+
+def test_each_subtasks_own_variables_stay_apart():
+    # pair's entry needs a hand near a and a hand near b: two existential variables,
+    # not one hand near both (here no hand is near both, and the plan exists).
+    domain = parse_domain(HANDS)
+    problem = parse_problem("""(define (problem p) (:domain Hands)
+      (:objects a b - thing left right - hand) (:htn :ordered-subtasks (pair a b))
+      (:init (near left a) (near right b)))""", domain)
+    assert run(problem)[0] == ["grab left a", "grab right b"]
+
+
+COLOURS = """
+(define (domain Colours)
+  (:requirements :typing :hierarchy :negative-preconditions)
+  (:types node)
+  (:predicates (red ?x - node) (blue ?x - node) (linked ?x ?y - node) (warm))
+  (:task work :parameters ())
+  (:task link :parameters (?a ?b - node))
+  (:method m-work
+    :parameters (?a ?b - node)
+    :task (work)
+    :ordered-subtasks (and (warm_up) (link ?a ?b)))
+  (:method m-link-red
+    :parameters (?a ?b - node)
+    :task (link ?a ?b)
+    :ordered-subtasks (link_red ?a ?b))
+  (:method m-link-blue
+    :parameters (?a ?b - node)
+    :task (link ?a ?b)
+    :ordered-subtasks (link_blue ?a ?b))
+  (:action warm_up :parameters () :precondition () :effect (warm))
+  (:action link_red :parameters (?a ?b - node)
+    :precondition (and (red ?a) (red ?b) (not (= ?a ?b)) (warm)) :effect (linked ?a ?b))
+  (:action link_blue :parameters (?a ?b - node)
+    :precondition (and (blue ?a) (blue ?b) (not (= ?a ?b)) (warm)) :effect (linked ?a ?b)))
+"""
+
+
+def test_a_static_disjunction_becomes_a_relation_that_binds():
+    # link needs two red nodes or two blue ones: a static disjunction over ?a ?b, which
+    # m-work matches as a derived relation (its pairs computed once) instead of trying
+    # all nine pairs of nodes; (not (= ?a ?b)), needed by both, is checked on its own.
+    domain = parse_domain(COLOURS)
+    text = """(define (problem p) (:domain Colours) (:objects n1 n2 n3 - node)
+      (:htn :ordered-subtasks (work)) (:init (red n1) (blue n2) (blue n3)))"""
+    problem = parse_problem(text, domain)
+    pairs = {(0, 0), (1, 1), (1, 2), (2, 1), (2, 2)}  # n1 n1, n2 n2, n2 n3, ...
+    assert problem.layout.derived["__derived__0"] == pairs
+    on = run(problem)
+    off = run(parse_problem(text, domain, pullup=False))
+    assert on[0] == off[0] == ["warm_up", "link_blue n2 n3"]
+    assert (on[1], off[1]) == (6, 26)

@@ -33,6 +33,7 @@ and the online :class:`rhtn.Agent` like any domain written in Python:
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
+from itertools import product
 from typing import Any
 
 from rhtn.hddl.conditions import (
@@ -75,6 +76,8 @@ GOAL = "__goal__"
 """The synthetic last task that applies only where the problem's goal holds."""
 BINDER_PREFIX = "__bind__"
 """Prefix of the synthetic tasks that bind a primitive subtask's free parameters."""
+DERIVED_LIMIT = 20_000
+"""The most combinations of objects a derived relation is computed over."""
 
 
 def is_synthetic(name: str) -> bool:
@@ -387,9 +390,39 @@ class _Compiler:
                 if f not in have and (k == 0 or pull.is_stable(f, types, between)):
                     have.add(f)
                     picked.append(f)
+        picked = [self._derived(f, types) for f in picked]
         direct = [f for f in picked if not free_variables(f) & existential]
         return direct + _existential_groups(
             [f for f in picked if free_variables(f) & existential], existential, types)
+
+    def _derived(self, formula: Formula, types: dict[str, tuple[str, ...]]) -> Formula:
+        """``formula`` as an atom of a derived relation, when static facts decide it.
+
+        A disjunction or ``exists`` over static predicates (what a compound task with
+        several methods pulls up) is a test that cannot bind; its satisfying tuples,
+        computed once here, make a relation the matcher enumerates through an index
+        like a static predicate, so it binds its variables instead of checking every
+        combination. Kept as it is when it has a dynamic atom or too many combinations.
+        """
+        if isinstance(formula, Atom | Equal | Not):
+            return formula
+        if not all(self.layout.is_rigid(a.predicate) for a in _atoms(formula)):
+            return formula
+        variables = sorted(free_variables(formula))
+        if not variables:
+            return formula
+        domains = [self.layout.objects_of(types[v]) for v in variables]
+        size = 1
+        for d in domains:
+            size *= len(d)
+        if size > DERIVED_LIMIT:
+            return formula
+        test = compile_test(formula, {v: i for i, v in enumerate(variables)}, self.layout)
+        facts = frozenset(c for c in product(*domains) if test(None, c))
+        name = f"__derived__{len(self.layout.derived)}"
+        self.layout.derived[name] = facts
+        self.layout.predicate_types[name] = tuple(frozenset(d) for d in domains)
+        return Atom(name, tuple(variables))
 
     def _static_part(self, formula: Formula) -> list[Formula]:
         """The top-level conjuncts of ``formula`` that only static predicates decide."""
@@ -485,6 +518,22 @@ def _method_closure(
     fn.__name__ = name
     fn.__qualname__ = f"hddl method {name}"
     return fn
+
+
+def _atoms(formula: Formula) -> Iterator[Atom]:
+    """Every atom in ``formula``."""
+    if isinstance(formula, Atom):
+        yield formula
+    elif isinstance(formula, Not):
+        yield from _atoms(formula.formula)
+    elif isinstance(formula, And | Or):
+        for part in formula.parts:
+            yield from _atoms(part)
+    elif isinstance(formula, Imply):
+        yield from _atoms(formula.condition)
+        yield from _atoms(formula.consequence)
+    elif isinstance(formula, Exists | Forall):
+        yield from _atoms(formula.body)
 
 
 def _existential_groups(

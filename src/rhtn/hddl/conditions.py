@@ -59,6 +59,9 @@ class Layout:
             arguments (True) or by scanning their facts (False, to measure the index).
         initial: dynamic predicate -> its facts in the initial state, from which the
             matcher estimates how many facts an atom matches (see :meth:`fanout`).
+        derived: relations the compiler made up, each the set of tuples satisfying a
+            formula over static predicates only (matched like a static predicate; not
+            facts of the problem).
     """
 
     table: dict[str, int]
@@ -70,6 +73,18 @@ class Layout:
     indexed: bool = True
     initial: dict[str, frozenset[tuple[int, ...]]] = field(default_factory=dict)
     _fanouts: dict[tuple[str, tuple[int, ...]], float] = field(default_factory=dict)
+    derived: dict[str, frozenset[tuple[int, ...]]] = field(default_factory=dict)
+    _groups: dict[tuple[Any, ...], dict[tuple[int, ...], list[tuple[int, ...]]]] = field(
+        default_factory=dict)
+
+    def is_rigid(self, predicate: str) -> bool:
+        """True for a static predicate or a derived relation (neither is in the state)."""
+        return predicate in self.static or predicate in self.derived
+
+    def rigid(self, predicate: str) -> frozenset[tuple[int, ...]]:
+        """The facts of a static predicate or a derived relation."""
+        facts = self.static.get(predicate)
+        return self.derived.get(predicate, frozenset()) if facts is None else facts
 
     def objects_of(self, types: Sequence[str]) -> tuple[int, ...]:
         """The ids of the objects of any of ``types`` (an either-type), without repeats."""
@@ -87,8 +102,8 @@ class Layout:
         key = (predicate, bound)
         estimate = self._fanouts.get(key)
         if estimate is None:
-            static = predicate in self.static
-            facts = self.static[predicate] if static else self.initial.get(predicate, ())
+            static = self.is_rigid(predicate)
+            facts = self.rigid(predicate) if static else self.initial.get(predicate, ())
             keys = {tuple(f[i] for i in bound) for f in facts}
             estimate = len(facts) / len(keys) if keys else 0.0
             if not static:
@@ -108,7 +123,7 @@ class Layout:
         if index is None:
             index = {}
             get = itemgetter(*bound) if bound else None
-            for fact in sorted(self.static.get(predicate, ())):
+            for fact in sorted(self.rigid(predicate)):
                 if get is None:
                     k: tuple[int, ...] = ()
                 elif len(bound) == 1:
@@ -179,8 +194,8 @@ def _test(formula: Formula, slots: dict[str, int], layout: Layout) -> Test | boo
     """A test closure, or a bool when the formula is decided at compile time."""
     if isinstance(formula, Atom):
         ground = not any(is_variable(t) for t in formula.args)
-        if formula.predicate in layout.static:
-            facts = layout.static[formula.predicate]
+        if layout.is_rigid(formula.predicate):
+            facts = layout.rigid(formula.predicate)
             if ground:
                 return tuple(layout.object_id[t] for t in formula.args) in facts
             get = getter(formula.args, slots, layout)
@@ -231,7 +246,8 @@ def _test(formula: Formula, slots: dict[str, int], layout: Layout) -> Test | boo
         return lambda state, env: any(p(state, env) for p in parts)
     if isinstance(formula, Imply):
         return _test(Or((Not(formula.condition), formula.consequence)), slots, layout)
-    if isinstance(formula, Exists) and _dense(slots):
+    if (isinstance(formula, Exists) and _dense(slots)
+            and not any(v.name in slots for v in formula.variables)):
         return _exists_by_matching(formula, slots, layout)
     # forall / exists: every (some) combination of objects of the variables' types.
     inner_slots = dict(slots)
@@ -367,7 +383,7 @@ def _best_atom(pending: list[Formula], slots: dict[str, int], layout: Layout) ->
         bound = len(f.args) - len(set(free))
         positions = tuple(i for i, t in enumerate(f.args) if not is_variable(t) or t in slots)
         key = (layout.fanout(f.predicate, positions),
-               0 if f.predicate in layout.static else 1, -bound)
+               0 if layout.is_rigid(f.predicate) else 1, -bound)
         if best_key is None or key < best_key:
             best, best_key = f, key
     return best
@@ -413,8 +429,8 @@ def _atom_step(
         return all(fact[pos] in allowed for pos, allowed in checks)
 
     plain = not same and not checks
-    if atom.predicate in layout.static and not layout.indexed:
-        facts = sorted(layout.static[atom.predicate])
+    if layout.is_rigid(atom.predicate) and not layout.indexed:
+        facts = sorted(layout.rigid(atom.predicate))
         pairs = list(zip(bound_pos, key_parts, strict=True))
 
         def scan(state: Any, env: Env) -> list[Env]:
@@ -430,13 +446,20 @@ def _atom_step(
             return out
 
         return scan
-    if atom.predicate in layout.static:
-        index = layout.static_index(atom.predicate, tuple(bound_pos))
-        groups: dict[tuple[int, ...], list[tuple[int, ...]]] = {}
-        for k, facts in index.items():
-            values = [(new_get(f),) if single else new_get(f) for f in facts if accept(f)]
-            if values:
-                groups[k] = values
+    if layout.is_rigid(atom.predicate):
+        # The same atom shape recurs in many closures (pulled-up literals, exists):
+        # its groups are built once per problem.
+        shape = (atom.predicate, tuple(bound_pos), tuple(new_pos), tuple(same),
+                 tuple(checks))
+        groups = layout._groups.get(shape)
+        if groups is None:
+            groups = {}
+            for k, facts in layout.static_index(atom.predicate, tuple(bound_pos)).items():
+                values = [(new_get(f),) if single else new_get(f) for f in facts
+                          if accept(f)]
+                if values:
+                    groups[k] = values
+            layout._groups[shape] = groups
         if not key_parts:
             only = groups.get((), [])
             return lambda state, env: [env + v for v in only]

@@ -33,12 +33,15 @@ from itertools import count
 from rhtn.hddl.conditions import Layout, conjuncts, free_variables
 from rhtn.hddl.model import (
     Action,
+    And,
     Atom,
     DomainModel,
     Equal,
+    Exists,
     Formula,
     Method,
     Not,
+    Or,
     Parameter,
     Subtask,
     is_variable,
@@ -99,8 +102,16 @@ class PullUp:
         """True when none of ``actions`` can make ``literal`` hold that did not hold before.
 
         ``types`` gives the types of the literal's variables. Static predicates and
-        equalities are always stable.
+        equalities are always stable. A conjunction, disjunction or ``exists`` of
+        literals (what :meth:`subtask_entry` gives) is stable when each literal in it is:
+        it is monotone in them.
         """
+        if isinstance(literal, And | Or):
+            return all(self.is_stable(f, types, actions) for f in literal.parts)
+        if isinstance(literal, Exists):
+            inner = dict(types)
+            inner.update((v.name, v.types) for v in literal.variables)
+            return self.is_stable(literal.body, inner, actions)
         positive = not isinstance(literal, Not)
         atom = literal.formula if isinstance(literal, Not) else literal
         if not isinstance(atom, Atom):
@@ -161,14 +172,16 @@ class PullUp:
         if entry is None or not entry.literals:
             return None
         schema = self.dm.tasks[sub.name]
-        tag = next(self._fresh)
         mapping = {p.name: a for p, a in zip(schema.parameters, sub.args, strict=True)}
         existential: dict[str, Types] = {}
         for var, var_types in entry.existential.items():
-            fresh = f"?~{tag}~{var.lstrip('?').rsplit('~', 1)[-1]}"
-            mapping[var] = fresh
+            mapping[var] = fresh = self._fresh_name(var)
             existential[fresh] = var_types
         return Entry(tuple(_rename(f, mapping) for f in entry.literals), existential)
+
+    def _fresh_name(self, var: str) -> str:
+        """A new variable name, never used before: no HDDL variable has a ``~``."""
+        return f"?~{next(self._fresh)}~{var.lstrip('?').rsplit('~', 1)[-1]}"
 
     def _task_entry(self, task: str) -> Entry | None:
         """The entry condition of a compound task with one method, over its parameters."""
@@ -189,12 +202,24 @@ class PullUp:
             found = entries[0]
         else:
             # Whichever method is chosen, what they all need holds: the literals over the
-            # task's own parameters common to every method.
+            # task's own parameters common to every method, and the disjunction of what
+            # each needs (its own variables existential).
             common = [f for f in entries[0].literals
                       if not free_variables(f) & entries[0].existential.keys()]
             for other in entries[1:]:
                 common = [f for f in common if f in other.literals]
-            found = Entry(tuple(common))
+            ways: list[Formula] = []
+            for entry in entries:
+                rest = [f for f in entry.literals if f not in common]
+                if not rest:
+                    ways = []  # one method needs nothing more: the disjunction is true
+                    break
+                body: Formula = rest[0] if len(rest) == 1 else And(tuple(rest))
+                own = sorted(free_variables(body) & entry.existential.keys())
+                if own:
+                    body = Exists(tuple(Parameter(v, entry.existential[v]) for v in own), body)
+                ways.append(body)
+            found = Entry(tuple(common) + ((Or(tuple(ways)),) if ways else ()))
         self._entries[task] = found
         return found
 
@@ -209,11 +234,9 @@ class PullUp:
         # The method's parameters in the task's names; the others stay existential.
         mapping = {a: p.name for a, p in zip(args, parameters, strict=True)}
         existential: dict[str, Types] = {}
-        tag = next(self._fresh)
         for var, var_types in types.items():
             if var not in mapping:
-                # A name no HDDL variable has, so it cannot clash with the task's.
-                mapping[var] = fresh = f"?~{tag}~{var.lstrip('?').rsplit('~', 1)[-1]}"
+                mapping[var] = fresh = self._fresh_name(var)
                 existential[fresh] = var_types
         return Entry(tuple(_rename(f, mapping) for f in literals), existential)
 
@@ -250,7 +273,19 @@ def _unique(formulas: Sequence[Formula]) -> list[Formula]:
 
 
 def _rename(formula: Formula, mapping: Mapping[str, str]) -> Formula:
-    """A literal with its variables renamed by ``mapping`` (others kept)."""
+    """A literal (or an and, or, exists of them) with its variables renamed by ``mapping``.
+
+    An ``exists``'s own variables are renamed too when ``mapping`` names them (a caller
+    gives every existential variable a fresh name).
+    """
+    if isinstance(formula, And):
+        return And(tuple(_rename(f, mapping) for f in formula.parts))
+    if isinstance(formula, Or):
+        return Or(tuple(_rename(f, mapping) for f in formula.parts))
+    if isinstance(formula, Exists):
+        variables = tuple(Parameter(mapping.get(v.name, v.name), v.types)
+                          for v in formula.variables)
+        return Exists(variables, _rename(formula.body, mapping))
     if isinstance(formula, Not):
         return Not(_rename(formula.formula, mapping))
     if isinstance(formula, Equal):
