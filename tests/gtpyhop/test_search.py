@@ -239,3 +239,22 @@ def test_the_benchmarks_grid_walks_plan_as_gtpyhop_2_0_2_and_rhtns_own_api(monke
         sys.setrecursionlimit(limit)
         main._current_seek_plan, main.verbose = strategy, verbose
         main.current_domain = current
+
+
+def test_a_goal_on_a_missing_variable_fails_as_in_the_compiled_domain(domain):
+    from rhtn.errors import RhtnError
+
+    domain.declare_unigoal_methods("loc", lambda s, who, to: [])
+    domain.declare_unigoal_methods("cash", lambda s, who, amount: [])
+    state = State("s", loc={"a": 0})  # no cash variable
+    for limit in (1, 2, None):
+        with pytest.raises((RhtnError, BudgetExceeded)) as ours:
+            gtpyhop.find_plan(state, [("loc", "a", 0), ("cash", "a", 5)], domain=domain,
+                              max_expansions=limit)
+        with pytest.raises((RhtnError, BudgetExceeded)) as theirs:
+            _general(domain, state, [("loc", "a", 0), ("cash", "a", 5)], max_expansions=limit)
+        assert type(ours.value) is type(theirs.value), limit
+        assert isinstance(ours.value, BudgetExceeded) == (limit == 1)
+        if limit != 1:
+            assert "'cash', which does not exist" in str(ours.value)
+            assert str(ours.value) == str(theirs.value)

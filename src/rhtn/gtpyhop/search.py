@@ -143,13 +143,13 @@ def plan(
                 if len(item) != 3:
                     raise Unusual
                 _, arg, value = item
+                expansions += 1  # the adapter's already_achieved
+                if expansions > limit:
+                    raise _out_of_expansions(limit, started)
                 try:  # unigoal_satisfied, inline: every unigoal starts here
                     holds = state.__dict__[item[0]].get(arg) == value
                 except (KeyError, AttributeError):
                     raise missing_variable(state, item[0], arg, value) from None
-                expansions += 1  # the adapter's already_achieved
-                if expansions > limit:
-                    raise _out_of_expansions(limit, started)
                 if holds:
                     if budgeted and what:
                         # The compiled domain would try every method on backtracking
