@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import time
 from dataclasses import dataclass
 
@@ -34,14 +35,25 @@ class Outcome:
 def solve(
     problem: Problem, *, time_limit: float | None = None, max_expansions: int | None = None
 ) -> Outcome:
-    """Search ``problem`` depth first (see :func:`rhtn.decompose`) within the budgets."""
+    """Search ``problem`` depth first (see :func:`rhtn.decompose`) within the budgets.
+
+    Python's cyclic garbage collector is paused during the search: the search makes no
+    reference cycles (its task lists, tree nodes and states are tuples freed by their
+    reference counts), so each collection would only rescan the ever larger tree and
+    choice stack (Towers pfile_14, 16,383 moves: 7.4-9.3 s with it, 3.5-3.9 s without).
+    """
     started = time.perf_counter()
+    collecting = gc.isenabled()
+    gc.disable()
     try:
         result = decompose(problem.domain, problem.state, problem.tasks,
                            time_limit=time_limit, max_expansions=max_expansions)
     except BudgetExceeded as err:
         status = TIMEOUT if err.budget == "time_limit" else OUT_OF_EXPANSIONS
         return Outcome(status, None, err.expansions, time.perf_counter() - started)
+    finally:
+        if collecting:
+            gc.enable()
     seconds = time.perf_counter() - started
     if result is None:
         return Outcome(UNSOLVABLE, None, None, seconds)
