@@ -19,6 +19,7 @@ from rhtn.worlds.registry import BUILTIN_WORLDS, HAZARD_DRAWINGS
 from rhtn.worlds.variants import BUILTIN_VARIANTS
 
 SRC = Path(__file__).resolve().parents[2] / "src" / "rhtn"
+PACKAGES = ("cli", "lab", "viz", "envs")  # the layers above the worlds
 NAMES = ({w.name for w in BUILTIN_WORLDS} | {w.title for w in BUILTIN_WORLDS}
          | {v.name for v in BUILTIN_VARIANTS})
 BOUND = re.compile(r"\(of \d+\)")  # "goals (of 5)", "gold (of 35)": a bound restated
@@ -59,7 +60,7 @@ def restated(path: Path, root: Path = SRC) -> list[str]:
 
 
 def test_cli_lab_viz_and_envs_restate_no_world_or_variant_name():
-    found = [hit for package in ("cli", "lab", "viz", "envs")
+    found = [hit for package in PACKAGES
              for path in sorted((SRC / package).rglob("*.py")) for hit in restated(path)]
     assert found == []
 

@@ -327,7 +327,7 @@ class OreschuConfig(WorldConfig):
     def _check(self) -> None:
         if self.destinations < self.agents and not self.shared_destinations:
             raise ConfigError(
-                f"oreschu: the user assigns each of the {self.agents} agents a different "
+                f"{self.world}: the user assigns each of the {self.agents} agents a different "
                 f"destination, so destinations must be at least {self.agents}, not "
                 f"{self.destinations} (or set shared_destinations)"
             )
@@ -410,7 +410,7 @@ class MonsterConfig(WorldConfig):
     def _check(self) -> None:
         if self.goals > self.gold_cells:
             raise ConfigError(
-                f"monster: the user assigns {self.goals} different gold cells, but there are "
+                f"{self.world}: the user assigns {self.goals} different gold cells, but there are "
                 f"only gold_cells={self.gold_cells}"
             )
         self._check_layout(

@@ -36,7 +36,7 @@ from rhtn.rebel.trace import TraceWriter
 from rhtn.worlds.registry import gap_setting, make_config, world_named
 from rhtn.worlds.simulator import GridWorld
 from rhtn.worlds.streams import check_seed
-from rhtn.worlds.variants import Chosen, choose
+from rhtn.worlds.variants import DEFAULT_VARIANT, Chosen, choose
 
 OnTick = Callable[[GridWorld], None]
 """``on_tick(world)``: called after the start and after every tick (pictures, text)."""
@@ -137,7 +137,7 @@ class Episode:
     def __init__(
         self,
         world: str,
-        agent: PolicyLike = "adaptive",
+        agent: PolicyLike = DEFAULT_VARIANT,
         p: float = 0.0,
         seed: int = 0,
         *,
@@ -164,7 +164,7 @@ class Episode:
     def on(
         cls,
         world: GridWorld,
-        agent: PolicyLike = "adaptive",
+        agent: PolicyLike = DEFAULT_VARIANT,
         *,
         lookahead: int = 1,
         patience: int | None = None,
@@ -314,7 +314,7 @@ def _stops(decision: Decision) -> bool:
     return bool(decision.events) and decision.events[-1].stop
 
 
-def play(world: GridWorld, agent: PolicyLike = "adaptive", *, on_tick: OnTick | None = None,
+def play(world: GridWorld, agent: PolicyLike = DEFAULT_VARIANT, *, on_tick: OnTick | None = None,
          **options: Any) -> dict[str, Any]:
     """Play ``world``, already reset or set up, to the end of its episode with R-HTN agents.
 
@@ -326,7 +326,7 @@ def play(world: GridWorld, agent: PolicyLike = "adaptive", *, on_tick: OnTick | 
 
 
 def run_episode(
-    world: str, agent: PolicyLike = "adaptive", p: float = 0.0, seed: int = 0, **options: Any
+    world: str, agent: PolicyLike = DEFAULT_VARIANT, p: float = 0.0, seed: int = 0, **options: Any
 ) -> dict[str, Any]:
     """Play one episode of ``world`` and return its measures: ``Episode(...).run()``.
 

@@ -188,7 +188,7 @@ def choose(agent: PolicyLike, *, patience: int | None = None, lookahead: int = 1
     if not isinstance(agent, Policy):
         raise ConfigError(policy_error(agent, VARIANTS))
     if patience is not None:
-        raise ConfigError("patience goes with an agent named adaptive-wait, not a Policy")
+        raise ConfigError(f"patience goes with an agent named {ADAPTIVE_WAIT.name}, not a Policy")
     repair: RepairStrategy = GreedyRepair()
     for variant in VARIANTS.values():
         if variant.name == agent.name and type(agent) is variant.policy:
