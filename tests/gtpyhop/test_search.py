@@ -258,3 +258,29 @@ def test_a_goal_on_a_missing_variable_fails_as_in_the_compiled_domain(domain):
         if limit != 1:
             assert "'cash', which does not exist" in str(ours.value)
             assert str(ours.value) == str(theirs.value)
+
+
+def test_a_goal_method_recursing_through_a_list_item_is_verified_as_in_the_compiled_domain(
+    domain,
+):
+    def inc(s):
+        s.count["n"] += 1
+        return s
+
+    domain.declare_actions(inc)
+    # The recursion written as a list: normalised to ('count', key, n), the goal itself,
+    # so no verification follows it (the same expansions as the compiled domain's).
+    domain.declare_unigoal_methods("count", lambda s, key, n: [("inc",), ["count", key, n]])
+    state = State("s", count={"n": 0})
+    for limit in range(1, 20):
+        try:
+            ours: Any = gtpyhop.find_plan(state, [("count", "n", 4)], domain=domain,
+                                          max_expansions=limit)
+        except BudgetExceeded:
+            ours = "budget"
+        try:
+            theirs: Any = _general(domain, state, [("count", "n", 4)], max_expansions=limit)
+        except BudgetExceeded:
+            theirs = "budget"
+        assert ours == theirs, limit
+    assert ours == [("inc",)] * 4

@@ -214,8 +214,8 @@ def plan(
                 if index < count:
                     choices.append((code, item, rest, state, len(actions), index, methods))
                 tail = rest
+                name = getattr(method, "__name__", "method")
                 if verify and code != TASK and not (result and result[-1] == item):
-                    name = getattr(method, "__name__", "method")
                     if code == UNIGOAL:
                         tail = ((_VERIFY_G, name, *item), tail)
                     else:
@@ -228,7 +228,15 @@ def plan(
                     ):
                         cells = (sub, cells)
                     else:
-                        cells = _cells(result, tail, method, code, item)
+                        # Something else (a list, say): normalised as the adapter does;
+                        # the verification is decided again on the normalised items.
+                        result = _normal_items(result, method, code, item)
+                        if verify and code != TASK and not (result and result[-1] == item):
+                            tail = ((_VERIFY_G, name, *item) if code == UNIGOAL
+                                    else (_VERIFY_MG, name, item), rest)
+                        else:
+                            tail = rest
+                        cells = _cells(result, tail)
                         break
                 break
             else:
@@ -240,15 +248,11 @@ def plan(
             break
 
 
-def _cells(
-    items: list[Any], rest: Any, method: Callable[..., Any] | None = None, code: int = TASK,
-    item: Any = None,
-) -> Any:
+def _cells(items: list[Any], rest: Any) -> Any:
     """``items`` (GTPyhop's todo items) linked in front of ``rest``, each one checked.
 
-    A list that holds anything but tasks and multigoals is normalised as the adapter
-    does (lists made tuples), or raises :class:`Unusual` where the compiled domain
-    would raise an error.
+    Raises :class:`Unusual` for an item that is neither a task nor a multigoal, where
+    the compiled domain raises an error.
     """
     cells = rest
     for sub in reversed(items):
@@ -256,15 +260,21 @@ def _cells(
             if not sub or type(sub[0]) is not str:
                 raise Unusual
         elif not is_multigoal(sub):
-            if method is None:
-                raise Unusual
-            # Unusual items (lists, say): the adapter's normalisation, then rhtn's check.
-            tasks = normalised(items, method, _task_of(code, item))
-            if tasks is None or not all(map(is_task, tasks)):
-                raise Unusual
-            return _cells(from_tasks(tasks), rest)
+            raise Unusual
         cells = (sub, cells)
     return cells
+
+
+def _normal_items(
+    result: list[Any], method: Callable[..., Any], code: int, item: Any
+) -> list[Any]:
+    """A method's list holding more than tasks and multigoals, normalised as the adapter
+    does (lists made tuples; its errors raised), in GTPyhop's form; :class:`Unusual`
+    when an item still is no task, which the compiled domain's planner refuses."""
+    tasks = normalised(result, method, _task_of(code, item))
+    if tasks is None or not all(map(is_task, tasks)):
+        raise Unusual
+    return from_tasks(tasks)
 
 
 def _task_of(code: int, item: Any) -> str:
