@@ -152,7 +152,10 @@ class WorldConfig:
 
     def __post_init__(self) -> None:
         for name, rule in self.rules():
-            object.__setattr__(self, name, rule.checked(self.world, name, getattr(self, name)))
+            value = getattr(self, name)
+            checked = rule.checked(self.world, name, value)
+            if checked is not value:  # a probability given as an int, kept as a float
+                object.__setattr__(self, name, checked)
         self._check()
 
     @classmethod
