@@ -1,6 +1,7 @@
 """What each choice of the HDDL compiler buys: the search with one choice turned off at a time.
 
-Run: ``.venv/bin/python benchmarks/bench_hddl_choices.py [--time-limit 10] [PROBLEM ...]``
+Run: ``.venv/bin/python benchmarks/bench_hddl_choices.py [--time-limit 10]
+[--variants VARIANT ...] [PROBLEM ...]``
 where a PROBLEM is ``Domain/problem-file`` under ``../shared/hddl/ipc-total-order`` (or
 ``$RHTN_HDDL_BENCHMARKS``); without PROBLEM it runs a fixed set of mid-sized problems.
 Prints a Markdown table: per problem and variant, the search's seconds and expansions
@@ -18,7 +19,7 @@ from pathlib import Path
 
 from rhtn.errors import BudgetExceeded
 from rhtn.hddl import load
-from rhtn.htn.planner import find_plan
+from rhtn.htn.planner import decompose
 
 VARIANTS: dict[str, dict[str, bool]] = {
     "all on": {},
@@ -61,13 +62,13 @@ def measure(problem: Path, options: dict[str, bool], limit: float) -> str:
     compiled = load(domain_file(problem), problem, **options)
     started = time.perf_counter()
     try:
-        plan = find_plan(compiled.domain, compiled.state, compiled.tasks, time_limit=limit)
+        found = decompose(compiled.domain, compiled.state, compiled.tasks, time_limit=limit)
     except BudgetExceeded as err:
-        return f"timeout ({err.expansions} exp.)"
+        return f"timeout ({err.expansions:,} exp.)"
     seconds = time.perf_counter() - started
-    if plan is None:
+    if found is None:
         return f"no plan, {seconds:.2f} s"
-    return f"{seconds:.3f} s"
+    return f"{seconds:.3f} s, {found.expansions:,} exp."
 
 
 def main() -> None:
@@ -75,15 +76,18 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("problems", nargs="*", default=list(DEFAULT_PROBLEMS))
     parser.add_argument("--time-limit", type=float, default=10.0)
+    parser.add_argument("--variants", nargs="+", choices=list(VARIANTS), metavar="VARIANT",
+                        default=list(VARIANTS), help="only these columns (default: all)")
     args = parser.parse_args()
+    variants = {name: VARIANTS[name] for name in args.variants}
     folder = root()
     if not folder.is_dir():
         sys.exit(f"no IPC benchmarks at {folder} (set RHTN_HDDL_BENCHMARKS)")
-    print("| problem | " + " | ".join(VARIANTS) + " |")
-    print("| --- |" + " --- |" * len(VARIANTS))
+    print("| problem | " + " | ".join(variants) + " |")
+    print("| --- |" + " --- |" * len(variants))
     for name in args.problems:
         cells = [measure(folder / name, options, args.time_limit) for options in
-                 VARIANTS.values()]
+                 variants.values()]
         print(f"| {name} | " + " | ".join(cells) + " |", flush=True)
 
 
