@@ -20,6 +20,12 @@ and the online :class:`rhtn.Agent` like any domain written in Python:
   the subtask is reached, through a small *binder* task ``__bind__ACTION__MASK`` whose
   generator method yields the ground action. A parameter nothing binds is enumerated by
   its type.
+- **Pull-up** (:mod:`rhtn.hddl.pullup`): a method also checks, in its own state, the
+  literals a later subtask needs (through compound subtasks' entry conditions) that no
+  action the earlier subtasks can run makes true, type-aware; they bind what would
+  otherwise be enumerated, or become ``exists`` tests; a disjunction over static
+  predicates becomes a derived relation the matcher binds with
+  (:attr:`rhtn.hddl.conditions.Layout.derived`).
 - The problem's ``:htn`` becomes the method of a task ``__top__`` (its ``:parameters``
   bound like a method's), and its goal a last task ``__goal__`` that applies only where
   the goal holds, so the planner backtracks until it does.
