@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 
-from rhtn.cli.sweep import add_backend_arguments, describe
+from rhtn.cli.sweep import add_backend_arguments, backend_options, describe
 
 HELP = (
     "Rerun the paper's grid once per value of every reading of docs/worlds.md (one "
@@ -87,10 +87,7 @@ def main(args: argparse.Namespace) -> int:
         replicates=replicates,
         base_seed=args.seed,
         on_done=done,
-        backend=args.backend,
-        workers=args.workers,
-        ray_address=args.ray_address,
-        chunk=args.chunk,
+        **backend_options(args),
     )
     command = f"rhtn ablate --world {','.join(worlds)} --replicates {replicates}"
     report, table, figure, results = write_ablation(args.out, replicates, worlds, command)

@@ -5,7 +5,13 @@ from __future__ import annotations
 
 import argparse
 
-from rhtn.cli.sweep import add_backend_arguments, add_set_argument, describe, set_overrides
+from rhtn.cli.sweep import (
+    add_backend_arguments,
+    add_set_argument,
+    backend_options,
+    describe,
+    set_overrides,
+)
 
 HELP = (
     "Run the paper's experiment (both worlds, 3 agents, 11 p, 100 episodes: 6,600 "
@@ -71,10 +77,7 @@ def main(args: argparse.Namespace) -> int:
         replicates,
         base_seed=args.seed,
         on_done=done,
-        backend=args.backend,
-        workers=args.workers,
-        ray_address=args.ray_address,
-        chunk=args.chunk,
+        **backend_options(args),
         overrides=overrides,
     )
     if args.extended:
@@ -83,10 +86,7 @@ def main(args: argparse.Namespace) -> int:
         extended = run_extended(
             args.out,
             args.seed,
-            backend=args.backend,
-            workers=args.workers,
-            ray_address=args.ray_address,
-            chunk=args.chunk,
+            **backend_options(args),
         )
         for arm, finished in zip(ARMS, extended, strict=True):
             print(f"{arm.label}: {describe(finished)}")

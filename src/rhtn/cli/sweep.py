@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+from typing import Any
 
 from rhtn.cli.options import add_beyond_paper_options, beyond_paper_options
 from rhtn.errors import ConfigError
@@ -43,6 +44,13 @@ def add_backend_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="N",
         help="most episodes per task and per stored transaction (default: automatic, <= 200)",
     )
+
+
+def backend_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The options of :func:`add_backend_arguments` that say where and how to run, as the
+    keywords :func:`rhtn.lab.sweep.run_sweep` and the runs built on it take."""
+    return {"backend": args.backend, "workers": args.workers,
+            "ray_address": args.ray_address, "chunk": args.chunk}
 
 
 def add_set_argument(parser: argparse.ArgumentParser) -> None:
@@ -158,10 +166,7 @@ def main(args: argparse.Namespace) -> int:
     result = run_sweep(
         grid,
         args.out,
-        backend=args.backend,
-        workers=args.workers,
-        ray_address=args.ray_address,
-        chunk=args.chunk,
+        **backend_options(args),
         overrides={world: {**beyond_paper_options(world, args, sets[world]), **sets[world]}
                    for world in grid.worlds},
     )
@@ -202,10 +207,7 @@ def _main_hddl(args: argparse.Namespace) -> int:
     result = run_sweep(
         grid,
         args.out,
-        backend=args.backend,
-        workers=args.workers,
-        ray_address=args.ray_address,
-        chunk=args.chunk,
+        **backend_options(args),
         episode_fn=run_hddl_episode,
         overrides={HDDL_WORLD: parse_settings(items)},
     )
