@@ -431,21 +431,7 @@ def _atom_step(
     plain = not same and not checks
     if layout.is_rigid(atom.predicate) and not layout.indexed:
         facts = sorted(layout.rigid(atom.predicate))
-        pairs = list(zip(bound_pos, key_parts, strict=True))
-
-        def scan(state: Any, env: Env) -> list[Env]:
-            want = [(pos, env[x] if s else x) for pos, (s, x) in pairs]
-            out = []
-            for f in facts:
-                for pos, value in want:
-                    if f[pos] != value:
-                        break
-                else:
-                    if accept(f):
-                        out.append(env + ((new_get(f),) if single else new_get(f)))
-            return out
-
-        return scan
+        return _scan(lambda state: facts, bound_pos, key_parts, accept, new_get, single)
     if layout.is_rigid(atom.predicate):
         # The same atom shape recurs in many closures (pulled-up literals, exists):
         # its groups are built once per problem.
@@ -492,12 +478,28 @@ def _atom_step(
             env + ((new_get(f),) if single else new_get(f))
             for f in state[table] if f[bp] == env[i] and accept(f)
         ]
+    return _scan(itemgetter(table), bound_pos, key_parts, accept, new_get, single)
+
+
+def _scan(
+    facts_of: Callable[[Any], Iterable[tuple[int, ...]]],
+    bound_pos: Sequence[int],
+    key_parts: Sequence[tuple[bool, int]],
+    accept: Callable[[tuple[int, ...]], bool],
+    new_get: Callable[[tuple[int, ...]], Any],
+    single: bool,
+) -> Callable[[Any, Env], list[Env]]:
+    """A step that scans every fact ``facts_of(state)`` gives for the bound values.
+
+    The general case, for tables with no index on the bound positions: a static
+    predicate when the index is turned off, or a dynamic one bound in several places.
+    """
     pairs = list(zip(bound_pos, key_parts, strict=True))
 
-    def general(state: Any, env: Env) -> list[Env]:
+    def scan(state: Any, env: Env) -> list[Env]:
         want = [(pos, env[x] if s else x) for pos, (s, x) in pairs]
         out = []
-        for f in state[table]:
+        for f in facts_of(state):
             for pos, value in want:
                 if f[pos] != value:
                     break
@@ -506,7 +508,7 @@ def _atom_step(
                     out.append(env + ((new_get(f),) if single else new_get(f)))
         return out
 
-    return general
+    return scan
 
 
 def _type_step(objects: tuple[int, ...]) -> Callable[..., Any]:
