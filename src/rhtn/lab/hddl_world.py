@@ -97,13 +97,9 @@ class HDDLWorldInfo:
 
     def measure(self, key: str) -> _Measure:
         """The measure called ``key``; ConfigError naming the measures otherwise."""
-        for measure in self.measures:
-            if measure.key == key:
-                return measure
-        raise ConfigError(
-            f"world {HDDL_WORLD} has no measure {key!r}; its measures: "
-            f"{', '.join(self.measure_keys)}"
-        )
+        from rhtn.worlds.registry import measure_named
+
+        return measure_named(HDDL_WORLD, self.measures, key)
 
     def label(self, key: str) -> str:
         """The axis label of measure ``key``."""

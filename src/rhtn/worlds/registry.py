@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol, TypeVar
 
 from rhtn.errors import ConfigError
 from rhtn.htn.domain import Domain
@@ -108,6 +108,30 @@ HAZARDS = Layer("hazards", _cells_of_hazards)
 """Every hazard's cells."""
 
 
+class _Keyed(Protocol):
+    @property
+    def key(self) -> str: ...
+
+
+KeyedT = TypeVar("KeyedT", bound=_Keyed)
+
+
+def measure_named(world: str, measures: Iterable[KeyedT], key: str) -> KeyedT:
+    """The measure called ``key`` among ``world``'s; ConfigError naming its measures otherwise.
+
+    Shared by :meth:`WorldInfo.measure` and the worlds that are not grid worlds (the lab's
+    HDDL world), so that every world answers an unknown measure in the same words.
+    """
+    measures = tuple(measures)
+    for measure in measures:
+        if measure.key == key:
+            return measure
+    raise ConfigError(
+        f"world {world} has no measure {key!r}; its measures: "
+        f"{', '.join(m.key for m in measures)}"
+    )
+
+
 DEFAULT_X_LABEL = "respawn probability p of the {hazards} (per tick)"
 """The figures' x-axis label of a world that sets none (:attr:`WorldInfo.x_label`)."""
 
@@ -191,13 +215,7 @@ class WorldInfo:
 
     def measure(self, key: str) -> Measure:
         """The measure called ``key``; ConfigError naming the world's measures otherwise."""
-        for measure in self.measures:
-            if measure.key == key:
-                return measure
-        raise ConfigError(
-            f"world {self.name} has no measure {key!r}; its measures: "
-            f"{', '.join(self.measure_keys)}"
-        )
+        return measure_named(self.name, self.measures, key)
 
     def label(self, key: str) -> str:
         """The axis label of measure ``key``, with its bound under the default configuration."""
