@@ -26,6 +26,7 @@ from typing import Any
 import pytest
 
 import rhtn.gtpyhop as rg
+from block_towers import random_towers
 
 gtpyhop = pytest.importorskip("gtpyhop")
 gtpyhop_main = importlib.import_module("gtpyhop.main")
@@ -210,24 +211,13 @@ def test_the_covered_examples_make_many_checks(runs):
     assert all(count >= 4 for count in counts.values()), counts
 
 
-def _random_towers(blocks: list[int], rng: random.Random) -> dict[int, Any]:
-    stacks: list[list[int]] = []
-    for block in rng.sample(blocks, len(blocks)):
-        if not stacks or rng.random() < 0.3:
-            stacks.append([block])
-        else:
-            rng.choice(stacks).append(block)
-    return {block: "table" if i == 0 else stack[i - 1]
-            for stack in stacks for i, block in enumerate(stack)}
-
-
 def _blocks_problem(api: Any, n: int, seed: int) -> tuple[Any, Any]:
     rng = random.Random(seed)
     blocks = list(range(1, n + 1))
-    pos = _random_towers(blocks, rng)
+    pos = random_towers(blocks, rng)
     state = api.State("s", pos=pos, clear={b: b not in pos.values() for b in blocks},
                       holding={"hand": False})
-    return state, api.Multigoal("g", pos=_random_towers(blocks, rng))
+    return state, api.Multigoal("g", pos=random_towers(blocks, rng))
 
 
 @pytest.mark.parametrize("example,pose", [

@@ -18,6 +18,7 @@ from typing import Any
 import pytest
 
 import rhtn.gtpyhop as gtpyhop
+from block_towers import random_towers
 from rhtn.errors import BudgetExceeded, DomainError
 from rhtn.gtpyhop import search
 from rhtn.gtpyhop.adapter import to_tasks
@@ -116,17 +117,6 @@ def test_a_state_a_choice_point_keeps_is_copied_so_backtracking_sees_it_unchange
 # -- the same plans, budgets and errors as the compiled domain ---------------------------
 
 
-def _towers(blocks: list[int], rng: random.Random) -> dict[int, Any]:
-    stacks: list[list[int]] = []
-    for block in rng.sample(blocks, len(blocks)):
-        if not stacks or rng.random() < 0.3:
-            stacks.append([block])
-        else:
-            rng.choice(stacks).append(block)
-    return {block: "table" if i == 0 else stack[i - 1]
-            for stack in stacks for i, block in enumerate(stack)}
-
-
 @pytest.mark.parametrize("example,pose", [
     ("blocks_htn", lambda goal: [("achieve", goal)]),
     ("blocks_hgn", lambda goal: [goal]),
@@ -141,10 +131,10 @@ def test_blocks_examples_plan_as_the_compiled_domain_does(example, pose, verify)
     for seed in range(6):
         rng = random.Random(seed)
         blocks = list(range(1, 5 + 3 * seed))
-        pos = _towers(blocks, rng)
+        pos = random_towers(blocks, rng)
         state = State("s", pos=pos, clear={b: b not in pos.values() for b in blocks},
                       holding={"hand": False})
-        goal = gtpyhop.Multigoal("g", pos=_towers(blocks, rng))
+        goal = gtpyhop.Multigoal("g", pos=random_towers(blocks, rng))
         expected = _general(domain, state, pose(goal))
         assert gtpyhop.find_plan(state, pose(goal), domain=domain) == expected, seed
         assert state.pos == pos  # the caller's state is never changed
