@@ -15,6 +15,7 @@ from rhtn.errors import HDDLError
 from rhtn.hddl.checkpoints import add_checkpoints
 from rhtn.hddl.compiler import State, compile_problem, is_synthetic
 from rhtn.hddl.conditions import Layout
+from rhtn.hddl.deadends import add_dead_end_checks
 from rhtn.hddl.model import Atom, DomainModel, Formula, ProblemModel
 from rhtn.hddl.reader import read_domain, read_problem
 from rhtn.htn.domain import Domain
@@ -75,22 +76,26 @@ def parse_problem(
     """Read an HDDL problem of ``domain`` (a :class:`DomainModel`) and compile it.
 
     ``options`` are :func:`~rhtn.hddl.compiler.compile_problem`'s switches
-    (``dejavu=False`` and the like, to measure what each buys) and ``checkpoints`` (see
-    :func:`build`).
+    (``dejavu=False`` and the like, to measure what each buys), ``checkpoints`` and
+    ``dead_ends`` (see :func:`build`).
     """
     model = read_problem(text, domain, filename)
     return build(domain, model, **options)
 
 
 def build(
-    domain: DomainModel, model: ProblemModel, *, checkpoints: bool = True, **options: bool
+    domain: DomainModel, model: ProblemModel, *, checkpoints: bool = True,
+    dead_ends: bool = True, **options: bool
 ) -> Problem:
     """Compile read models into a :class:`Problem` (``options`` as :func:`parse_problem`).
 
     ``checkpoints=False`` leaves out the goal checkpoints between the top-level tasks
-    (:mod:`rhtn.hddl.checkpoints`), to measure what they buy.
+    (:mod:`rhtn.hddl.checkpoints`), ``dead_ends=False`` the check for goal literals no
+    action to come can make true (:mod:`rhtn.hddl.deadends`), to measure what each buys.
     """
     compiled = compile_problem(domain, model, **options)
+    if dead_ends:
+        add_dead_end_checks(compiled.domain, domain, model, compiled.layout)
     if checkpoints:
         add_checkpoints(compiled.domain, domain, model, compiled.layout, compiled.objects)
     return Problem(domain, model, compiled.domain, compiled.state, compiled.tasks,
