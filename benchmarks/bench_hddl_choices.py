@@ -25,6 +25,7 @@ VARIANTS: dict[str, dict[str, bool]] = {
     "all on": {},
     "no dejavu": {"dejavu": False},
     "no memo": {"memo": False},
+    "no failure memo": {"failure_memo": False},
     "no first-action match": {"first_action": False},
     "no static subtask checks": {"static_subtasks": False},
     "no pullup": {"pullup": False},
