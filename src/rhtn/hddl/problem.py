@@ -15,6 +15,7 @@ from rhtn.errors import HDDLError
 from rhtn.hddl.checkpoints import add_checkpoints
 from rhtn.hddl.compiler import State, compile_problem, is_synthetic
 from rhtn.hddl.conditions import Layout
+from rhtn.hddl.dead_subtasks import reject_dead_subtasks
 from rhtn.hddl.deadends import add_dead_end_checks
 from rhtn.hddl.method_order import stops_last
 from rhtn.hddl.model import TRUE, Atom, DomainModel, Formula, ProblemModel
@@ -78,7 +79,7 @@ def parse_problem(
 
     ``options`` are :func:`~rhtn.hddl.compiler.compile_problem`'s switches
     (``dejavu=False`` and the like, to measure what each buys), ``checkpoints``,
-    ``dead_ends`` and ``goal_order`` (see :func:`build`).
+    ``dead_ends``, ``goal_order`` and ``dead_subtasks`` (see :func:`build`).
     """
     model = read_problem(text, domain, filename)
     return build(domain, model, **options)
@@ -86,7 +87,8 @@ def parse_problem(
 
 def build(
     domain: DomainModel, model: ProblemModel, *, checkpoints: bool = True,
-    dead_ends: bool = True, goal_order: bool = True, **options: bool
+    dead_ends: bool = True, goal_order: bool = True, dead_subtasks: bool = True,
+    **options: bool
 ) -> Problem:
     """Compile read models into a :class:`Problem` (``options`` as :func:`parse_problem`).
 
@@ -94,11 +96,15 @@ def build(
     (:mod:`rhtn.hddl.checkpoints`), ``dead_ends=False`` the check for goal literals no
     action to come can make true (:mod:`rhtn.hddl.deadends`), to measure what each buys;
     ``goal_order=False`` keeps the declared method order when the problem has a goal
-    (else a loop's unconditional stop comes last, :mod:`rhtn.hddl.method_order`).
+    (else a loop's unconditional stop comes last, :mod:`rhtn.hddl.method_order`);
+    ``dead_subtasks=False`` keeps the decompositions with a subtask that can never be
+    decomposed (:mod:`rhtn.hddl.dead_subtasks`).
     """
     compiled = compile_problem(domain, model, **options)
     if goal_order and model.goal != TRUE:
         stops_last(compiled.domain, domain)
+    if dead_subtasks:
+        reject_dead_subtasks(compiled.domain, domain, model, compiled.layout)
     if dead_ends:
         add_dead_end_checks(compiled.domain, domain, model, compiled.layout)
     if checkpoints:
