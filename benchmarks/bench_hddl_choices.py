@@ -6,7 +6,8 @@ where a PROBLEM is ``Domain/problem-file`` under ``../shared/hddl/ipc-total-orde
 ``$RHTN_HDDL_BENCHMARKS``); without PROBLEM it runs a fixed set of mid-sized problems.
 Prints a Markdown table: per problem and variant, the search's seconds and expansions
 (``timeout`` when the limit ran out). The variants are :func:`rhtn.hddl.compiler.
-compile_problem`'s switches; each problem is read once and compiled once per variant.
+compile_problem`'s switches and :func:`rhtn.hddl.problem.build`'s (``goal_order``,
+``dead_subtasks``); each problem is read once and compiled once per variant.
 """
 
 from __future__ import annotations
@@ -31,6 +32,8 @@ VARIANTS: dict[str, dict[str, bool]] = {
     "no pullup": {"pullup": False},
     "no static predicates": {"static_predicates": False},
     "no static index": {"index_static": False},
+    "no goal order": {"goal_order": False},
+    "no dead subtasks": {"dead_subtasks": False},
 }
 
 DEFAULT_PROBLEMS = (

@@ -62,7 +62,7 @@ from rhtn.htn.domain import Domain
 from rhtn.htn.domain import Method as CompiledMethod
 from rhtn.htn.tasks import Task
 
-MAX_BINDINGS = 100_000
+MAX_BINDINGS = 20_000
 """Candidate bindings the grounding may try, in all, before the analysis gives up."""
 
 MAX_TASK_INSTANCES = 50_000
