@@ -119,3 +119,27 @@ def test_a_goal_an_unguarded_action_can_reach_is_never_checked():
                            "(:htn :ordered-subtasks (and (arrange) (put i1 s1)))")
     problem = parse_problem(text, domain, dead_ends=False)
     assert compile_dead_end(domain, problem.model, problem.layout) is None
+
+
+def test_a_guard_with_an_open_argument_is_looked_for_in_the_state():
+    # With put taking the item only, insert's slot is m-put's own: insert needs some
+    # (todo ?i ?s) left for its item, whatever the slot.
+    text = (SLOTS.replace("(:task put :parameters (?i - item ?s - slot))",
+                          "(:task put :parameters (?i - item))")
+            .replace(":task (put ?i ?s)", ":task (put ?i)")
+            .replace("(and (put ?i ?s) (arrange))", "(and (put ?i) (arrange))"))
+    domain = parse_domain(text)
+    problem = parse_problem(PROBLEM, domain, dead_ends=False)
+    assert task_needs(domain, problem.model)["insert"] == ((("todo", True, (0, None)),),)
+    dead = compile_dead_end(domain, problem.model, problem.layout)
+    assert dead is not None and not dead(problem.state)
+    state = problem.state
+    for name in ("forget i1 s1", "insert i1 s1", "take i1 s1"):
+        action, *args = name.split()
+        state = problem.domain.actions[action](
+            state, *(problem.layout.object_id[a] for a in args))
+    assert dead(state)
+    plan, expansions = run(parse_problem(PROBLEM, domain))
+    plan_without, expansions_without = run(problem)
+    assert plan == plan_without == PLAN
+    assert (expansions, expansions_without) == (50, 353)

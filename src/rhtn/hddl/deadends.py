@@ -183,7 +183,7 @@ def compile_dead_end(
     """
     needs = task_needs(dm, problem)
     paired: dict[tuple[int, bool, int, bool], dict[Fact, list[Fact]]] = {}
-    general: list[tuple[int, tuple[int, ...], bool, list[list[StateTest]]]] = []
+    shared: dict[tuple[tuple[GroundGuard, ...], ...], list[tuple[int, Fact, bool]]] = {}
     for part in conjuncts(problem.goal):
         positive = not isinstance(part, Not)
         atom = part.formula if isinstance(part, Not) else part
@@ -201,11 +201,10 @@ def compile_dead_end(
             group = paired.setdefault((table, positive, guard_table, must), {})
             group.setdefault(guard, []).append(fact)  # type: ignore[arg-type]
         else:
-            general.append((table, fact, positive, [[_state_test(g) for g in way]
-                                                    for way in ways]))
+            key = tuple(tuple(way) for way in ways)
+            shared.setdefault(key, []).append((table, fact, positive))
     tests = [_paired_test(*key, pairs) for key, pairs in paired.items()]
-    if general:
-        tests.append(_general_test(general))
+    tests.extend(_shared_test(ways, literals) for ways, literals in shared.items())
     if not tests:
         return None
     if len(tests) == 1:
@@ -235,16 +234,25 @@ def _paired_test(
     return lambda state: not gone(state).isdisjoint(state[table])
 
 
-def _general_test(
-    checks: list[tuple[int, tuple[int, ...], bool, list[list[StateTest]]]]
+def _shared_test(
+    ways: tuple[tuple[GroundGuard, ...], ...], literals: list[tuple[int, Fact, bool]]
 ) -> DeadTest:
+    """Dead when the goal literals that share these ``ways`` are not all true and no way
+    may still hold (Childsnack: every ``(served ?c)`` needs some sandwich not made yet):
+    the ways are tested once for all of them, the literals by a subset test per table."""
+    tests = [[_state_test(g) for g in way] for way in ways]
+    wanted: dict[tuple[int, bool], set[Fact]] = {}
+    for table, fact, positive in literals:
+        wanted.setdefault((table, positive), set()).add(fact)
+    groups = [(table, positive, frozenset(facts)) for (table, positive), facts in wanted.items()]
+
     def dead(state: State) -> bool:
-        for table, fact, positive, ways in checks:
-            if (fact in state[table]) is positive:
-                continue
-            if not any(all(g(state) for g in way) for way in ways):
-                return True
+        for table, positive, facts in groups:
+            if facts <= state[table] if positive else facts.isdisjoint(state[table]):
+                continue  # every literal holds now
+            return not any(all(g(state) for g in way) for way in tests)
         return False
+
     return dead
 
 
@@ -326,6 +334,8 @@ def _state_test(guard: GroundGuard) -> StateTest:
         if must:
             return lambda state: fact in state[index]
         return lambda state: fact not in state[index]
+    if all(i is None for i in ids):
+        return lambda state: bool(state[index])  # any fact at all will do
     return lambda state: any(_matches(f, ids) for f in state[index])
 
 
