@@ -74,3 +74,34 @@ def test_decide_action_takes_the_decision_decide_takes(policy, lookahead):
     assert ACTED in statuses
     if policy != "compliant":
         assert ABANDONED in statuses
+
+
+def _line_with_a_wall(checked):
+    """A line 0..4 whose cell 2 breaks the directive ``wall``; ``checked`` counts its checks."""
+    from rhtn.htn.domain import Domain
+
+    domain = Domain("line")
+    domain.add_action(lambda x: x + 1, name="right")
+    domain.add_method("go", lambda x, g: [("right",), ("go", g)] if x < g else None)
+    domain.add_method("go", lambda x, g: [] if x == g else None)
+
+    @domain.directive("wall")
+    def wall(x, agent):
+        checked.append(x)
+        return x == 2
+
+    return domain
+
+
+def test_compliant_decide_action_checks_no_directive_but_decide_records_what_it_ignores():
+    checked: list[int] = []
+    domain = _line_with_a_wall(checked)
+    fast = Agent(domain, "compliant", tasks=[("go", 4)])
+    assert [fast.decide_action(x)[:2] for x in (0, 1, 2)] == [
+        (ACTED, ("right",)), (ACTED, ("right",)), (ACTED, ("right",))]
+    assert checked == []  # nobody keeps the ignored events: nothing to check
+    kept = Agent(domain, "compliant", tasks=[("go", 4)])
+    decisions = [kept.decide(x) for x in (0, 1, 2)]
+    assert [d.action for d in decisions] == [("right",)] * 3
+    assert [len(d.events) for d in decisions] == [0, 1, 1]
+    assert checked  # decide checks, so that its events show what Compliant ignored

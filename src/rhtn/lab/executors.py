@@ -19,7 +19,7 @@ from typing import Any
 
 from rhtn.errors import ConfigError
 from rhtn.lab.grid import EpisodeSpec
-from rhtn.lab.store import episode_row
+from rhtn.lab.store import episode_row, world_measures
 
 #: The backends :func:`run_chunks` knows.
 BACKENDS: tuple[str, ...] = ("serial", "process", "ray")
@@ -44,11 +44,15 @@ def run_chunk(
     ``config_hashes[world]`` is recorded in each row.
     """
     rows = []
+    measures: dict[str, tuple[str, ...]] = {}  # each world's, read once per chunk
     for spec in specs:
         result = episode_fn(
             spec.world, spec.agent, spec.p_value, spec.seed, **overrides.get(spec.world, {})
         )
-        rows.append(episode_row(spec, result, config_hashes[spec.world]))
+        own = measures.get(spec.world)
+        if own is None:
+            own = measures[spec.world] = world_measures(spec.world)
+        rows.append(episode_row(spec, result, config_hashes[spec.world], measures=own))
     return rows
 
 

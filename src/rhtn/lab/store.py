@@ -79,7 +79,7 @@ _EXTRA_TABLE = (
 )
 
 
-def _world_measures(world: str) -> tuple[str, ...]:
+def world_measures(world: str) -> tuple[str, ...]:
     """The measures a registered world's results must hold; none for an unknown world."""
     from rhtn.lab.measures import world_info
 
@@ -154,8 +154,17 @@ class ResultsFileError(RhtnError):
     configuration. Nothing in the file has been changed when this is raised."""
 
 
-def episode_row(spec: EpisodeSpec, result: Mapping[str, Any], config_hash: str) -> dict[str, Any]:
+def episode_row(
+    spec: EpisodeSpec,
+    result: Mapping[str, Any],
+    config_hash: str,
+    *,
+    measures: tuple[str, ...] | None = None,
+) -> dict[str, Any]:
     """The store row of one episode from the result of the episode function.
+
+    ``measures`` are the world's own (:func:`world_measures`), read from the registry
+    when not given: a chunk of episodes reads them once per world, not once per row.
 
     Raises:
         RhtnError: the result is not a mapping, lacks ``ticks`` or a measure of its world,
@@ -163,21 +172,23 @@ def episode_row(spec: EpisodeSpec, result: Mapping[str, Any], config_hash: str) 
     """
     if not isinstance(result, Mapping):
         raise RhtnError(f"episode {spec.key}: the episode function returned {type(result)!r}")
-    where = f"episode {spec.world}/{spec.agent}/p={spec.p}/#{spec.episode}"
     if "ticks" not in result:
-        raise RhtnError(f"{where}: the result has no 'ticks'")
-    own = _world_measures(spec.world)
-    unknown = set(result) - RESULT_KEYS - set(MEASURE_COLUMNS) - set(own)
+        raise RhtnError(f"{_where(spec)}: the result has no 'ticks'")
+    own = world_measures(spec.world) if measures is None else measures
+    unknown = set(result) - _KNOWN_KEYS - set(own)
     if unknown:
         raise RhtnError(
-            f"{where}: the result has measures the store does not know: {sorted(unknown)}"
+            f"{_where(spec)}: the result has measures the store does not know: "
+            f"{sorted(unknown)}"
         )
     missing = [m for m in own if m not in result]
     if missing:
-        raise RhtnError(f"{where}: the result lacks the measures {missing}")
+        raise RhtnError(f"{_where(spec)}: the result lacks the measures {missing}")
     for key, expected in (("agent", spec.agent), ("seed", spec.seed)):
         if key in result and result[key] != expected:
-            raise RhtnError(f"{where}: the result is for {key} {result[key]!r}, not {expected!r}")
+            raise RhtnError(
+                f"{_where(spec)}: the result is for {key} {result[key]!r}, not {expected!r}"
+            )
     row: dict[str, Any] = {
         "world": spec.world,
         "agent": spec.agent,
@@ -193,6 +204,15 @@ def episode_row(spec: EpisodeSpec, result: Mapping[str, Any], config_hash: str) 
     if extra:
         row["extra"] = extra
     return row
+
+
+# What every result may hold besides its world's own measures.
+_KNOWN_KEYS = RESULT_KEYS | frozenset(MEASURE_COLUMNS)
+
+
+def _where(spec: EpisodeSpec) -> str:
+    """The episode, for messages: ``episode oreschu/adaptive/p=0.1/#7``."""
+    return f"episode {spec.world}/{spec.agent}/p={spec.p}/#{spec.episode}"
 
 
 def _jsonable(config: Mapping[str, Any]) -> dict[str, Any]:

@@ -156,17 +156,21 @@ class Agent:
         :attr:`Decision.stopped <rhtn.rebel.decision.Decision.stopped>` of the last event
         says.
         """
-        status, action, _, events = self._take(state)
+        status, action, _, events = self._take(state, ignored=False)
         return status, action, bool(events) and events[-1].stop
 
-    def _take(self, state: Any) -> tuple[str, Task | None, Any, tuple[DirectiveEvent, ...]]:
+    def _take(
+        self, state: Any, *, ignored: bool = True
+    ) -> tuple[str, Task | None, Any, tuple[DirectiveEvent, ...]]:
         """One trip through RSeekPlan: ``(status, action, node of the action, events)``.
 
         The agent's task list is left as the decision leaves it. Most decisions meet no
         D-discrepancy: their first action is found and checked here directly, and only a
-        decision with something to answer (or to look further ahead for, or an override
-        to consult) goes through :meth:`_checked`, which checks again from the same
-        found action (directive predicates are functions of the state).
+        decision with something to answer (or to look further ahead for) goes through
+        :meth:`_checked`, which checks again from the same found action (directive
+        predicates are functions of the state). ``ignored=False`` is for a caller that
+        keeps no events: a policy that heeds no directive then checks none, since what it
+        would record (``ignored`` events) changes nothing it does.
         """
         self._serial += 1
         cells = self._cells
@@ -185,13 +189,15 @@ class Agent:
             return IDLE, None, None, ()
         directives = domain.directives
         if directives:
-            if self.policy.heeds_directives and (self.lookahead != 1 or self._overrides):
+            heeds = self.policy.heeds_directives
+            if heeds and self.lookahead != 1:
                 return self._checked(state, FirstAction(*found))
-            name = self.name
-            projected = found[1]
-            for directive in directives:
-                if directive.predicate(state, name) or directive.predicate(projected, name):
-                    return self._checked(state, FirstAction(*found))
+            if heeds or ignored:
+                name = self.name
+                projected = found[1]
+                for directive in directives:
+                    if directive.predicate(state, name) or directive.predicate(projected, name):
+                        return self._checked(state, FirstAction(*found))
         self._cells = found[2]
         return ACTED, action, found[3], ()
 
@@ -209,13 +215,18 @@ class Agent:
             if found is None:
                 if self._cells is None:
                     return IDLE, None, None, tuple(events)
-                found = self._r_seek_plan(state)
-                if found is None:
+                sought = self._r_seek_plan(state)
+                if sought is None:
                     self._cells = None
                     return FAILED, None, None, tuple(events)
-                if found.action is None:
+                if sought[0] is None:
                     self._cells = None
                     return IDLE, None, None, tuple(events)
+                if self.lookahead == 1 and self._meets_no_directive(state, sought[1]):
+                    # The repaired list's first action goes ahead: nothing left to answer.
+                    self._cells = sought[2]
+                    return ACTED, sought[0], sought[3], tuple(events)
+                found = FirstAction(*sought)
             if not heeds:
                 self._record_ignored(state, found, events)
             elif self.domain.directives:
@@ -235,11 +246,24 @@ class Agent:
             + "; ".join(e.sentence(self.name, self.domain.format_task) for e in events[-3:])
         )
 
-    def _r_seek_plan(self, state: Any) -> FirstAction | None:
+    def _r_seek_plan(self, state: Any) -> Any:
         """RSeekPlan up to line 10 of Algorithm 1: decompose the task list in ``state`` to its
-        first applicable action ``a0`` (None when no decomposition reaches one)."""
-        return seek_first_action(self.domain, state, self._cells, serial=self._serial,
-                                 max_expansions=self.max_expansions)
+        first applicable action ``a0``, as :func:`~rhtn.htn.planner.first_action`'s tuple
+        (None when no decomposition reaches one)."""
+        limit = self.max_expansions
+        return first_action(self.domain, state, self._cells, self._serial,
+                            sys.maxsize if limit is None else limit)
+
+    def _meets_no_directive(self, state: Any, projected: Any) -> bool:
+        """True when no directive holds on ``state`` (s) nor on ``projected`` (a0(s)).
+
+        :meth:`_take` makes the same check inline, on every decision.
+        """
+        name = self.name
+        for directive in self.domain.directives:
+            if directive.predicate(state, name) or directive.predicate(projected, name):
+                return False
+        return True
 
     def _check_declared(self, tasks: list[Task], discrepancy: Discrepancy) -> None:
         """Refuse a repaired task list naming a task the domain does not declare.

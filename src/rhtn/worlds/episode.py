@@ -235,7 +235,8 @@ class _Play:
             outputs.emit(world.tick_record())
         if on_tick is not None:
             on_tick(world)
-        turn = self._turn if outputs.reads_decisions else self._quick_turn
+        turn = (self._turn if outputs.reads_decisions
+                else self._timed_quick_turn if self.timed else self._quick_turn)
         while not world.done:
             world.play_tick(turn)
             if outputs.wanted:
@@ -252,15 +253,17 @@ class _Play:
 
     def _quick_turn(self, i: int) -> None:
         """Agent ``i``'s turn when nothing reads its decision: no Decision is built."""
-        agent = self.agents[i]
-        if not self.timed:
-            self._carry_out(i, *agent.decide_action(self.world.state))
-            return
+        status, action, stop = self.agents[i].decide_action(self.world.state)
+        self._carry_out(i, status, action, stop)
+
+    def _timed_quick_turn(self, i: int) -> None:
+        """:meth:`_quick_turn`, with the decision's time added to the episode's clock."""
+        state = self.world.state
         started = time.perf_counter()
-        outcome = agent.decide_action(self.world.state)
+        status, action, stop = self.agents[i].decide_action(state)
         self.deciding += time.perf_counter() - started
         self.decided += 1
-        self._carry_out(i, *outcome)
+        self._carry_out(i, status, action, stop)
 
     def _carry_out(self, i: int, status: str, action: Task | None, stop: bool) -> None:
         """Execute agent ``i``'s decision (the move, or the abandonment); follow a new goal
