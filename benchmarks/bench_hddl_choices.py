@@ -6,7 +6,8 @@ where a PROBLEM is ``Domain/problem-file`` under ``../shared/hddl/ipc-total-orde
 ``$RHTN_HDDL_BENCHMARKS``); without PROBLEM it runs a fixed set of mid-sized problems.
 Prints a Markdown table: per problem and variant, the search's seconds and expansions
 (``timeout`` when the limit ran out). The variants are :func:`rhtn.hddl.compiler.
-compile_problem`'s switches; each problem is read once and compiled once per variant.
+compile_problem`'s switches and :func:`rhtn.hddl.problem.build`'s (``goal_order``,
+``dead_subtasks``); each problem is read once and compiled once per variant.
 """
 
 from __future__ import annotations
@@ -25,11 +26,14 @@ VARIANTS: dict[str, dict[str, bool]] = {
     "all on": {},
     "no dejavu": {"dejavu": False},
     "no memo": {"memo": False},
+    "no failure memo": {"failure_memo": False},
     "no first-action match": {"first_action": False},
     "no static subtask checks": {"static_subtasks": False},
     "no pullup": {"pullup": False},
     "no static predicates": {"static_predicates": False},
     "no static index": {"index_static": False},
+    "no goal order": {"goal_order": False},
+    "no dead subtasks": {"dead_subtasks": False},
 }
 
 DEFAULT_PROBLEMS = (

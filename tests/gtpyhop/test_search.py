@@ -2,9 +2,8 @@
 
 ``find_plan`` plans with :mod:`rhtn.gtpyhop.search`; the reference is rhtn's general loop
 on the compiled domain (:func:`rhtn.htn.planner.find_plan`), which GTPyhop 2.0.2's plans
-are checked against in ``test_examples.py``. An action is given the state itself instead
-of a copy only when :func:`rhtn.gtpyhop.states.unshared` proves that nobody else can see
-it; these tests pin both sides of that proof.
+are checked against in ``test_examples.py``. Every action is given a copy of the state
+(GTPyhop's contract), so a state anyone saw, kept or will backtrack to never changes.
 """
 
 from __future__ import annotations
@@ -12,7 +11,6 @@ from __future__ import annotations
 import contextlib
 import io
 import random
-import weakref
 from typing import Any
 
 import pytest
@@ -22,7 +20,7 @@ from block_towers import random_towers
 from rhtn.errors import BudgetExceeded, DomainError
 from rhtn.gtpyhop import search
 from rhtn.gtpyhop.adapter import to_tasks
-from rhtn.gtpyhop.states import State, copy_state, unshared
+from rhtn.gtpyhop.states import State
 from rhtn.htn.planner import find_plan as general_find_plan
 
 
@@ -37,42 +35,7 @@ def move(s, who, to):
     return False
 
 
-# -- unshared: when an action may change the state itself -------------------------------
-
-
-def _fresh() -> State:
-    return copy_state(State("s", pos={"a": "table", "b": "a"}, cell={"u": (1, 2)}, n=3))
-
-
-def test_a_state_only_the_caller_holds_is_unshared():
-    state = _fresh()
-    assert unshared(state)
-
-
-def test_any_other_reference_to_the_state_or_a_part_of_it_makes_it_shared():
-    state = _fresh()
-    other = state
-    assert not unshared(state)
-    del other
-    part = state.pos
-    assert not unshared(state)
-    del part
-    attributes = vars(state)
-    assert not unshared(state)
-    del attributes
-    ref = weakref.ref(state)
-    assert not unshared(state)
-    del ref
-    assert unshared(state)
-
-
-@pytest.mark.parametrize("value", [[1, 2], {"x": [1]}, {"x": {"y": 1}}, {"x": ([1],)},
-                                   {"x": bytearray(b"ab")}, {1, 2}])
-def test_a_state_holding_anything_mutable_but_dicts_of_atoms_is_never_unshared(value):
-    state = _fresh()
-    state.extra = value
-    del value
-    assert not unshared(state)
+# -- every action is given a copy ------------------------------------------------------
 
 
 def test_an_action_gets_a_copy_of_any_state_that_a_method_or_action_kept(domain):
@@ -274,3 +237,44 @@ def test_a_goal_method_recursing_through_a_list_item_is_verified_as_in_the_compi
             theirs = "budget"
         assert ours == theirs, limit
     assert ours == [("inc",)] * 4
+
+
+def test_a_state_a_method_kept_never_changes_though_no_choice_point_holds_it(domain):
+    # One method per task: no choice point ever holds a state, so only the copy given to
+    # every action keeps what the method kept (a visited list, as loop checks keep) intact.
+    kept: list[tuple[State, dict[str, Any]]] = []
+
+    def m_walk(s, who, *path):
+        kept.append((s, s.loc))
+        if not path:
+            return []
+        return [("move", who, path[0]), ("walk", who, *path[1:])]
+
+    domain.declare_actions(move)
+    domain.declare_task_methods("walk", m_walk)
+    plan = gtpyhop.find_plan(State("s", loc={"a": 0}), [("walk", "a", 1, 2, 3)], domain=domain)
+    assert plan == [("move", "a", 1), ("move", "a", 2), ("move", "a", 3)]
+    assert [s.loc["a"] for s, _ in kept] == [0, 1, 2, 3]
+    assert [loc["a"] for _, loc in kept] == [0, 1, 2, 3]
+    assert all(loc is s.loc for s, loc in kept)
+
+
+def test_find_plan_sees_every_change_to_the_declarations_since_the_last_plan(domain):
+    def jump(s, who, to):
+        s.loc[who] = ("jumped", to)
+        return s
+
+    domain.declare_actions(move)
+    domain.declare_task_methods("go", lambda s, who, to: [("move", who, to)])
+    state, todo = State("s", loc={"a": 0}), [("go", "a", 1)]
+    assert gtpyhop.find_plan(state, todo, domain=domain) == [("move", "a", 1)]
+    domain.declare_task_methods("go", lambda s, who, to: False)  # appended: tried second
+    assert gtpyhop.find_plan(state, todo, domain=domain) == [("move", "a", 1)]
+    domain._task_method_dict["go"].reverse()  # edited in place, as GTPyhop code may
+    assert gtpyhop.find_plan(state, todo, domain=domain) == [("move", "a", 1)]
+    domain._task_method_dict["go"][:] = [lambda s, who, to: [("jump", who, to)]]
+    domain._action_dict["jump"] = jump  # a new action, put straight into the dict
+    assert gtpyhop.find_plan(state, todo, domain=domain) == [("jump", "a", 1)]
+    del domain._action_dict["jump"]
+    with pytest.raises(DomainError, match="'jump'.* is neither an action nor"):
+        gtpyhop.find_plan(state, todo, domain=domain)

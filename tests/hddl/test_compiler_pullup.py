@@ -31,7 +31,7 @@ def test_without_pullup_every_place_is_driven_to_first():
     plan, expansions = run(load(*FLEET, pullup=False))
     assert plan == ["drive t1 a b", "drive t1 b c", "drive t1 c d", "pick t1 d p1",
                     "drive t1 d c", "drive t1 c b", "drop t1 b p1"]
-    assert expansions == 159
+    assert expansions == 156  # 159 without the failure memo
 
 
 def test_types_that_share_objects_keep_the_literal_out():
@@ -45,7 +45,7 @@ def test_types_that_share_objects_keep_the_literal_out():
     problem = parse_problem(FLEET[1].read_text(), domain)
     plan, expansions = run(problem)
     assert plan[-1] == "drop t2 b p1"
-    assert expansions == 102
+    assert expansions == 92  # 102 without the failure memo
 
 
 MAKE_USE = """

@@ -45,6 +45,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="print one JSON object (status, actions, plan, timings)")
     parser.add_argument("--no-dejavu", action="store_true",
                         help="do not prune a recursive task met again in the same state")
+    parser.add_argument("--no-failure-memo", action="store_true",
+                        help="do not remember where a recursive task's search failed")
 
 
 def main(args: argparse.Namespace) -> int:
@@ -57,7 +59,8 @@ def main(args: argparse.Namespace) -> int:
     if limit is not None and not limit > 0:
         raise ConfigError(f"--time-limit must be a positive number of seconds, not {limit}")
     started = time.perf_counter()
-    problem = load(args.domain, args.problem, dejavu=not args.no_dejavu)
+    problem = load(args.domain, args.problem, dejavu=not args.no_dejavu,
+                   failure_memo=not args.no_failure_memo)
     load_seconds = time.perf_counter() - started
     remaining = None if limit is None else max(limit - load_seconds, 1e-3)
     with _Progress(started):

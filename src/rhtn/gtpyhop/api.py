@@ -106,8 +106,8 @@ class Domain:
         self._repair_effect: Callable[..., Any] | None = None
         # (verify, online, echo) -> (signature, compiled rhtn domain)
         self._compiled: dict[tuple[bool, bool, bool], tuple[tuple[Any, ...], RhtnDomain]] = {}
-        # verify -> (the signature of the compiled domain it goes with, search tables)
-        self._search_tables: dict[bool, tuple[tuple[Any, ...], search.Tables]] = {}
+        # verify -> search tables (each knows whether the declarations changed since)
+        self._search_tables: dict[bool, search.Tables] = {}
         with _registry_lock:
             _registry[:] = [ref for ref in _registry if ref() is not None]
             _registry.append(weakref.ref(self))
@@ -195,13 +195,12 @@ class Domain:
     def _tables(self) -> search.Tables:
         """The declarations as :mod:`rhtn.gtpyhop.search` reads them (rebuilt after changes)."""
         key = _settings.verify_goals
-        current = signature(self)
         cached = self._search_tables.get(key)
-        if cached is not None and cached[0] == current:
-            return cached[1]
+        if cached is not None and cached.built_from(self):
+            return cached
         self.compiled()  # raises what compiling raises (a reserved name declared)
         tables = search.Tables(self, key)
-        self._search_tables[key] = (current, tables)
+        self._search_tables[key] = tables
         return tables
 
     def find_plan(
@@ -223,8 +222,19 @@ class Domain:
         :class:`~rhtn.errors.BudgetExceeded` when they run out.
         """
         level = _settings.verbose
+        if level == 0 and type(todo_list) is list:
+            # The usual call, as directly as it can go: the search checks the todo list
+            # itself (a malformed one is Unusual, and to_tasks below names the error).
+            try:
+                plan = search.plan(self._tables(), state, todo_list, max_expansions, time_limit)
+            except search.Unusual:
+                plan = rhtn_find_plan(
+                    self.compiled(), state, to_tasks(todo_list, _GIVEN),
+                    max_expansions=max_expansions, time_limit=time_limit,
+                )
+            return False if plan is None else plan
         tables = self._tables() if level < 2 else None
-        tasks = to_tasks(todo_list, "the todo list given to find_plan")
+        tasks = to_tasks(todo_list, _GIVEN)
         if level >= 1:
             print(f"FP> find_plan, verbose={level}:")
             print(f"    state = {getattr(state, '__name__', state)}")
@@ -252,6 +262,10 @@ class Domain:
         if level >= 1:
             print(f"FP> result = {result}\n")
         return result
+
+
+_GIVEN = "the todo list given to find_plan"
+"""Where a malformed todo list was found, for the error that names it."""
 
 
 def _print_tree(node: TreeNode, depth: int) -> None:

@@ -32,7 +32,7 @@ from typing import Any
 from rhtn.errors import BudgetExceeded
 from rhtn.gtpyhop.adapter import from_tasks, is_multigoal, normalised
 from rhtn.gtpyhop.goals import check_multigoal, check_unigoal, missing_variable
-from rhtn.gtpyhop.states import copy_state, unshared
+from rhtn.gtpyhop.states import copy_state
 from rhtn.htn.tasks import is_task
 from rhtn.limits import check_max_expansions, check_time_limit
 
@@ -59,10 +59,10 @@ class Tables:
 
     ``kinds`` maps a todo item's name to ``(code, function or methods)``, with GTPyhop's
     precedence (an action, then a task, then a unigoal); ``multigoal_methods`` are the
-    multigoal methods. Built by :func:`tables`.
+    multigoal methods. :meth:`built_from` tells whether they are still the domain's.
     """
 
-    __slots__ = ("kinds", "multigoal_methods", "verify")
+    __slots__ = ("_declared", "kinds", "multigoal_methods", "verify")
 
     def __init__(self, gdomain: Any, verify: bool) -> None:
         kinds: dict[Any, tuple[int, Any]] = {}
@@ -77,6 +77,35 @@ class Tables:
         self.kinds = kinds
         self.multigoal_methods = tuple(gdomain._multigoal_method_list) or (_no_method,)
         self.verify = verify
+        # A snapshot of everything a compiled domain depends on (what
+        # adapter.signature lists), compared in C by built_from.
+        self._declared = (
+            dict(gdomain._action_dict),
+            {task: list(methods) for task, methods in gdomain._task_method_dict.items()},
+            {var: list(methods) for var, methods in gdomain._unigoal_method_dict.items()},
+            list(gdomain._multigoal_method_list),
+            list(gdomain._directives),
+            gdomain._repair_state,
+            gdomain._repair_effect,
+        )
+
+    def built_from(self, gdomain: Any) -> bool:
+        """True while ``gdomain`` declares exactly what these tables were built from.
+
+        Cheaper than building :func:`~rhtn.gtpyhop.adapter.signature` on every call:
+        the dicts and lists are compared as they are, functions by identity.
+        """
+        actions, tasks, unigoals, multigoals, directives, repair_state, repair_effect = (
+            self._declared)
+        return (
+            gdomain._action_dict == actions
+            and gdomain._task_method_dict == tasks
+            and gdomain._unigoal_method_dict == unigoals
+            and gdomain._multigoal_method_list == multigoals
+            and gdomain._directives == directives
+            and gdomain._repair_state is repair_state
+            and gdomain._repair_effect is repair_effect
+        )
 
 
 def plan(
@@ -95,16 +124,17 @@ def plan(
     kinds = tables.kinds
     multigoal_methods = tables.multigoal_methods
     verify = tables.verify
+    cells = _cells(todo, None)  # first: a malformed todo list is the compiled domain's error
     if max_expansions is not None:
         max_expansions = check_max_expansions(max_expansions)
     if time_limit is not None:
         time_limit = check_time_limit(time_limit)
     budgeted = max_expansions is not None
     limit = max_expansions if max_expansions is not None else sys.maxsize
-    started = time.perf_counter()
+    started = time.perf_counter() if budgeted or time_limit is not None else 0.0
     deadline = started + time_limit if time_limit is not None else None
     state_type = type(state)
-    cells = _cells(todo, None)
+    copy = copy_state
     actions: list[tuple[Any, ...]] = []
     # Choice point: (code, item, rest, state, plan length, next method index, methods).
     choices: list[tuple[Any, ...]] = []
@@ -119,12 +149,13 @@ def plan(
                 code, what = kinds[item[0]]
             except (KeyError, TypeError):  # undeclared, or an unhashable name
                 raise Unusual from None
-            if code == ACTION:
+            if code == TASK:
+                index, methods = 0, what
+            elif code == ACTION:
                 expansions += 1
-                # The action is given a copy (GTPyhop's contract) unless no one else can
-                # see the state: then the state before the action is never needed again
-                # (no choice point holds it; failing, the search backtracks to one).
-                state = what(state if unshared(state) else copy_state(state), *item[1:])
+                # Every action is given a copy (GTPyhop's contract): the state it mutates
+                # is then seen by no method, choice point or caller that saw the old one.
+                state = what(copy(state), *item[1:])
                 if deadline is not None and time.perf_counter() > deadline:
                     raise _out_of_time(time_limit, expansions, started)
                 if state is not None and state is not False:
@@ -142,14 +173,13 @@ def plan(
             elif code == UNIGOAL:
                 if len(item) != 3:
                     raise Unusual
-                _, arg, value = item
                 expansions += 1  # the adapter's already_achieved
                 if expansions > limit:
                     raise _out_of_expansions(limit, started)
                 try:  # unigoal_satisfied, inline: every unigoal starts here
-                    holds = state.__dict__[item[0]].get(arg) == value
+                    holds = state.__dict__[item[0]].get(item[1]) == item[2]
                 except (KeyError, AttributeError):
-                    raise missing_variable(state, item[0], arg, value) from None
+                    raise missing_variable(state, *item) from None
                 if holds:
                     if budgeted and what:
                         # The compiled domain would try every method on backtracking
@@ -157,8 +187,6 @@ def plan(
                         choices.append((UNIGOAL, item, rest, state, len(actions), 0, what))
                     cells = rest
                     continue
-                index, methods = 0, what
-            elif code == TASK:
                 index, methods = 0, what
             elif code == VERIFY_GOAL:
                 expansions += 1
@@ -195,8 +223,8 @@ def plan(
                     result = method(state, *item[1:])
                 elif code == UNIGOAL:
                     if state.__dict__[item[0]].get(item[1]) == item[2]:
-                        # Only after backtracking into a goal that holds: the adapter's
-                        # methods do not apply then (already_achieved did).
+                        # The goal holds (a method made it so, or it held and the search
+                        # backtracked into it): as in the adapter, no method applies.
                         result = None
                     else:
                         result = method(state, item[1], item[2])
@@ -213,13 +241,10 @@ def plan(
                     result = from_tasks(result)
                 if index < count:
                     choices.append((code, item, rest, state, len(actions), index, methods))
-                tail = rest
-                name = getattr(method, "__name__", "method")
-                if verify and code != TASK and not (result and result[-1] == item):
-                    if code == UNIGOAL:
-                        tail = ((_VERIFY_G, name, *item), tail)
-                    else:
-                        tail = ((_VERIFY_MG, name, item), tail)
+                if code != TASK and verify and not (result and result[-1] == item):
+                    tail = _verification(code, method, item, rest)
+                else:
+                    tail = rest
                 # _cells, inline for the usual result (tasks, and multigoals by name).
                 cells = tail
                 for sub in reversed(result):
@@ -231,9 +256,8 @@ def plan(
                         # Something else (a list, say): normalised as the adapter does;
                         # the verification is decided again on the normalised items.
                         result = _normal_items(result, method, code, item)
-                        if verify and code != TASK and not (result and result[-1] == item):
-                            tail = ((_VERIFY_G, name, *item) if code == UNIGOAL
-                                    else (_VERIFY_MG, name, item), rest)
+                        if code != TASK and verify and not (result and result[-1] == item):
+                            tail = _verification(code, method, item, rest)
                         else:
                             tail = rest
                         cells = _cells(result, tail)
@@ -246,6 +270,14 @@ def plan(
                 del actions[plan_len:]
                 continue
             break
+
+
+def _verification(code: int, method: Callable[..., Any], item: Any, rest: Any) -> Any:
+    """``rest`` with the check that ``method`` achieved goal ``item`` in front (GTPyhop's)."""
+    name = getattr(method, "__name__", "method")
+    if code == UNIGOAL:
+        return ((_VERIFY_G, name, *item), rest)
+    return ((_VERIFY_MG, name, item), rest)
 
 
 def _cells(items: list[Any], rest: Any) -> Any:

@@ -23,9 +23,7 @@ from __future__ import annotations
 
 import copy
 import itertools
-import sys
 from typing import Any
-from weakref import getweakrefcount
 
 _ATOMS = frozenset({str, int, float, bool, type(None), bytes, complex})
 """Immutable types whose values a copy may share with the original."""
@@ -117,99 +115,6 @@ def _copy(value: Any, memo: dict[int, Any]) -> Any:
         memo[id(value)] = out
         return out
     return copy.deepcopy(value, memo)
-
-
-# -- the copy an action need not be given ---------------------------------------------
-
-_refcount = getattr(sys, "getrefcount", None)
-_STATE_REFS = _DICT_REFS = _VAR_REFS = -1
-"""What :func:`unshared` counts for an object nobody else refers to (set by _calibrate)."""
-
-
-def unshared(state: Any) -> bool:
-    """True when mutating ``state`` in place could not be seen by anyone but its one holder.
-
-    The caller holds ``state`` in one local variable and nowhere else. CPython's
-    reference counts then prove that no other object refers to the state, to its
-    attribute dict, or to any of its state variables that is a dict, and that the
-    state has no weak references; the variables hold nothing mutable but those dicts
-    (atoms, and dicts of atoms or of tuples of atoms). An action given such a state
-    may change it instead of a copy: nothing that could tell the two apart survives.
-    Always False where reference counts cannot be trusted (see :func:`_calibrate`).
-    """
-    refcount = _refcount
-    if refcount is None or refcount(state) != _STATE_REFS:
-        return False
-    try:
-        variables = state.__dict__
-    except AttributeError:
-        return False
-    if refcount(variables) != _DICT_REFS:
-        return False
-    if type(state).__weakrefoffset__ and getweakrefcount(state):
-        return False
-    atoms = _ATOMS
-    for value in variables.values():
-        kind = type(value)
-        if kind in atoms:
-            continue
-        if kind is not dict or refcount(value) != _VAR_REFS:
-            return False
-        if not atoms.issuperset(map(type, value.values())) and not (
-            _TUPLES.issuperset(map(type, value.values()))
-            and atoms.issuperset(map(type, _chain(value.values())))
-        ):
-            kinds = set(map(type, value.values()))
-            if not kinds <= _ATOMS_OR_TUPLE or not all(
-                atoms.issuperset(map(type, item)) for item in value.values() if type(item) is tuple
-            ):
-                return False
-    return True
-
-
-class _Probe:
-    """An object of the usual shape of a state, to calibrate :func:`unshared` on."""
-
-    name: str
-    pos: dict[str, Any]
-    loc: dict[str, tuple[int, int]]
-
-
-def _probe_unshared(extra: int) -> bool:
-    """:func:`unshared` on a fresh probe, with one more reference to a part of it if asked.
-
-    ``extra`` 0: no other reference; 1: to the probe; 2: to its dict; 3: to a variable.
-    """
-    probe = _Probe()
-    probe.name = "probe"
-    probe.pos = {"a": "table", "b": 1}
-    probe.loc = {"u": (1, 2)}
-    keep = [None, probe, vars(probe), probe.pos][extra]
-    answer = unshared(probe)
-    del keep
-    return answer
-
-
-def _calibrate() -> None:
-    """Find the counts of an unshared state; leave :func:`unshared` always False if unsure.
-
-    The counts depend on the interpreter (how it passes arguments), so they are
-    measured on a probe held exactly as the planner holds its state, then checked: the
-    probe alone must pass, and one more reference to any part of it must fail.
-    """
-    global _STATE_REFS, _DICT_REFS, _VAR_REFS
-    if _refcount is None or sys.implementation.name != "cpython" or not getattr(
-        sys, "_is_gil_enabled", lambda: True
-    )():
-        return  # no reference counts, or counts another thread may change under us
-    for counts in itertools.product(range(1, 8), repeat=3):
-        _STATE_REFS, _DICT_REFS, _VAR_REFS = counts
-        if _probe_unshared(0) and not any(map(_probe_unshared, (1, 2, 3))):
-            return
-    _STATE_REFS = _DICT_REFS = _VAR_REFS = -1
-
-
-_calibrate()
 
 
 class _Bindings:

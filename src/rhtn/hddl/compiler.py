@@ -141,6 +141,7 @@ def compile_problem(
     index_static: bool = True,
     memo: bool = True,
     pullup: bool = True,
+    failure_memo: bool = True,
 ) -> Compiled:
     """Compile ``domain_model`` and ``problem`` into closures (see the module docstring).
 
@@ -154,11 +155,14 @@ def compile_problem(
     up an index on the bound arguments; ``memo=False`` stops remembering, across
     branches, where a recursive task was met (see :attr:`rhtn.Domain.remember_visits`);
     ``pullup=False`` stops checking, in a method's own state, the literals of later
-    subtasks that nothing in between can make true (see :mod:`rhtn.hddl.pullup`).
+    subtasks that nothing in between can make true (see :mod:`rhtn.hddl.pullup`);
+    ``failure_memo=False`` stops remembering where a recursive task's search failed (see
+    :attr:`rhtn.Domain.remember_failures`).
     """
     compiler = _Compiler(domain_model, problem, first_action, static_subtasks, pullup)
     compiled = compiler.run(dejavu, static_predicates, index_static)
     compiled.domain.remember_visits = memo and bool(compiled.revisit_tasks)
+    compiled.domain.remember_failures = failure_memo and bool(compiled.revisit_tasks)
     return compiled
 
 

@@ -74,6 +74,10 @@ class Domain:
         # Also prune such a task where the search already met the same task-list cell in
         # an equal state, on any branch (see find_plan).
         self.remember_visits: bool = False
+        # Also prune such a task where its search from an equal state failed before, never
+        # getting past the task, under guarded ancestors that are on the branch again (the
+        # failure memo, see find_plan).
+        self.remember_failures: bool = False
 
     def copy(self) -> Domain:
         """A copy to extend on its own: the same action, method and repair functions, the

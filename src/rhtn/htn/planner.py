@@ -26,7 +26,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rhtn.errors import BudgetExceeded, DomainError
+from rhtn.htn import revisits
 from rhtn.htn.domain import Domain, Method
+from rhtn.htn.revisits import Frame, MarkIndex, drop_marks, find_on_branch, new_mark
 from rhtn.htn.tasks import Task, check_task, is_task
 from rhtn.limits import check_max_expansions, check_time_limit
 
@@ -39,12 +41,6 @@ Accept = Callable[[Task, Any, Any], bool]
 Node = tuple[Task, "str | None", Any, int, Any]
 """A decomposition-tree node: ``(task, method name or None for an action, parent, serial,
 mark)``; ``mark`` is None unless the domain prunes revisits (see :func:`find_plan`)."""
-
-Mark = tuple[Task, int, Any, Any, int, Any]
-"""One guarded ancestor on a branch, for revisit pruning: ``(task, state hash, state, the
-next mark up, depth, jump)``. ``jump`` is a mark further up, placed so that any ancestor
-is found in a logarithmic number of steps (Myers' skew-binary jump pointers)."""
-
 
 
 def to_cells(tasks: Iterable[Task], parent: Any = None, rest: Any = None) -> Any:
@@ -145,7 +141,13 @@ def find_plan(
     loops without progress (HyperTensioN's "dejavu"; states must be hashable). With
     ``domain.remember_visits`` such a task is also not decomposed where the search has
     already decomposed the very same task-list cell in an equal state (on any branch):
-    that subsearch is exhausted, or still open above. Raises
+    that subsearch is exhausted, or still open above. With ``domain.remember_failures``
+    the search also remembers each such task whose whole subtree failed without ever
+    getting past the task (to the rest of the task list), with the marks of the guarded
+    ancestors that pruned something in it; the same task met again in an equal state
+    while those ancestors (equal tasks in equal states) are again on the branch is not
+    decomposed: its search would fail the same way, whatever the rest of the list is.
+    Raises
     :class:`~rhtn.errors.BudgetExceeded` when ``max_expansions`` (task expansions) or
     ``time_limit`` (seconds) runs out, and :class:`~rhtn.errors.DomainError` on a
     malformed domain.
@@ -322,9 +324,16 @@ def _search(
     # made, so that backtracking to a choice point drops the marks made after it. A
     # revisit is then found among the few marks of the same task and state, not by
     # walking the whole branch (as long as the plan, in a tail-recursive domain).
-    marks_by_key: dict[tuple[Task, int], list[Mark]] = {}
+    marks_by_key: MarkIndex = {}
     mark_log: list[tuple[Task, int]] = []
     kept: list[Any] = []
+    # The failure memo (see find_plan). Off with ``accept``: a refusal depends on the rest
+    # of the task list, so a failure under it is not the task's own.
+    remember = bool(revisit) and domain.remember_failures and accept is None
+    failed: revisits.Failures = {}
+    frames: list[Frame] = []
+    open_frames: list[Frame] = []  # the frames whose rest the search has not reached
+    watch: Any = revisits.NO_CELL  # the rest of the innermost open frame
     state_type = type(state)
     max_expansions = check_max_expansions(max_expansions)
     time_limit = check_time_limit(time_limit)
@@ -349,6 +358,9 @@ def _search(
                     # Every remaining task decomposed to nothing: done, with no action.
                     return None, state, None, None, expansions
                 return plan, state, expansions, nodes
+            if cells is watch:
+                # Past a guarded task: a later failure may be the rest's doing.
+                watch = revisits.reach_rest(open_frames, cells)
             task, parent, rest = cells
             name = task[0]
             fn = actions.get(name)
@@ -388,7 +400,10 @@ def _search(
                 del plan[plan_len:]
                 del nodes[node_len:]
                 if len(mark_log) > resume[5]:
-                    _drop_marks(marks_by_key, mark_log, resume[5])
+                    drop_marks(marks_by_key, mark_log, resume[5])
+                if frames and frames[-1][0] > len(choices):
+                    watch = revisits.close_frames(frames, open_frames, failed, len(choices),
+                                                  watch)
                 continue
             task_methods = methods.get(name)
             if task_methods is None:
@@ -415,10 +430,31 @@ def _search(
                             kept.append(cells)  # keeps id(cells) from being reused
                     key = hash(state)
                     same = marks_by_key.get((task, key))
-                    if same is not None and _on_branch(same, mark, state):
+                    ancestor = None if same is None else find_on_branch(same, mark, state)
+                    if ancestor is not None:
                         index = len(task_methods)
+                        if frames:
+                            revisits.depend(frames[-1], (ancestor,))
+                    elif remember and index == 0:
+                        entries = failed.get((task, key))
+                        causes = None if entries is None else revisits.known_failure(
+                            entries, state, mark, marks_by_key)
+                        if causes is not None:
+                            # This task failed in an equal state before, under ancestors
+                            # that are all on this branch again: it would fail again.
+                            index = len(task_methods)
+                            if frames and causes:
+                                revisits.depend(frames[-1], causes)
+                        else:
+                            frame = [len(choices), task, key, state, 0, None, rest, True, None]
+                            mark = new_mark(task, key, state, mark, marks_by_key, mark_log,
+                                            frame)
+                            frame[revisits.DEPTH] = mark[4]
+                            frames.append(frame)
+                            open_frames.append(frame)
+                            watch = rest
                     else:
-                        mark = _new_mark(task, key, state, mark, marks_by_key, mark_log)
+                        mark = new_mark(task, key, state, mark, marks_by_key, mark_log)
         else:
             task, parent, rest, index, pending, marks_before = resume
             resume = None
@@ -427,7 +463,10 @@ def _search(
             if revisit:
                 mark = parent[4] if parent is not None and parent[3] == serial else None
                 if task[0] in revisit:
-                    mark = _new_mark(task, hash(state), state, mark, marks_by_key, mark_log)
+                    # A resumed guarded task's frame is the innermost: the ones begun
+                    # below it were closed when the search backtracked to it.
+                    mark = new_mark(task, hash(state), state, mark, marks_by_key, mark_log,
+                                    frames[-1] if remember else None)
             if pending is not None:
                 # A method that yields its decompositions lazily: its next one comes before
                 # the task's next method.
@@ -511,7 +550,9 @@ def _search(
             del plan[plan_len:]
             del nodes[node_len:]
             if len(mark_log) > resume[5]:
-                _drop_marks(marks_by_key, mark_log, resume[5])
+                drop_marks(marks_by_key, mark_log, resume[5])
+            if frames and frames[-1][0] > len(choices):
+                watch = revisits.close_frames(frames, open_frames, failed, len(choices), watch)
 
 
 def _pull(domain: Domain, method: Method, task: Task, alternatives: Any) -> list[Task] | None:
@@ -542,62 +583,6 @@ def _backtrack(choices: list[tuple[Any, ...]]) -> tuple[Any, ...] | None:
         return None
     task, parent, rest, state, plan_len, node_len, index, pending, marks = choices.pop()
     return None, state, plan_len, node_len, (task, parent, rest, index, pending, marks)
-
-
-def _new_mark(
-    task: Task, key: int, state: Any, up: Mark | None,
-    marks_by_key: dict[tuple[Task, int], list[Mark]], mark_log: list[tuple[Task, int]],
-) -> Mark:
-    """A mark for ``task`` in ``state`` below ``up``, entered in the index of live marks."""
-    if up is None:
-        mark: Mark = (task, key, state, None, 0, None)
-    else:
-        # Myers' rule: jump twice as far as the mark above when its jump and its jump's
-        # jump span equal distances, else one step; a root mark jumps to itself (None).
-        jump = up[5]
-        if jump is None:
-            mark = (task, key, state, up, 1, up)
-        else:
-            further = jump[5] if jump[5] is not None else jump
-            far = further if up[4] - jump[4] == jump[4] - further[4] else up
-            mark = (task, key, state, up, up[4] + 1, far)
-    entry = (task, key)
-    same = marks_by_key.get(entry)
-    if same is None:
-        marks_by_key[entry] = [mark]
-    else:
-        same.append(mark)
-    mark_log.append(entry)
-    return mark
-
-
-def _on_branch(same: list[Mark], mark: Mark | None, state: Any) -> bool:
-    """True when one of ``same`` (marks of one task and state hash) is ``mark`` or above it
-    and its state equals ``state``: the task is met again on its own branch."""
-    if mark is None:
-        return False
-    for candidate in reversed(same):
-        depth = candidate[4]
-        up = mark
-        while up[4] > depth:
-            jump = up[5]
-            up = jump if jump[4] >= depth else up[3]
-        if up is candidate and candidate[2] == state:
-            return True
-    return False
-
-
-def _drop_marks(
-    marks_by_key: dict[tuple[Task, int], list[Mark]], mark_log: list[tuple[Task, int]],
-    keep: int,
-) -> None:
-    """Forget the marks made after the first ``keep``: their branch was backtracked over."""
-    while len(mark_log) > keep:
-        entry = mark_log.pop()
-        same = marks_by_key[entry]
-        same.pop()
-        if not same:
-            del marks_by_key[entry]
 
 
 def _out_of_time(time_limit: float | None, expansions: int, started: float) -> BudgetExceeded:
