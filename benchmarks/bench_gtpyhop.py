@@ -90,18 +90,19 @@ def instance(api: Any, n: int, seed: int) -> tuple[Any, Any]:
 
 
 def best_times(runs: dict[str, Callable[[], Any]], repeat: int) -> dict[str, tuple[float, Any]]:
-    """The fastest of ``repeat`` runs of each function (seconds) and its last result.
+    """The fastest of ``repeat`` runs of each function (seconds of CPU) and its last result.
 
     The functions take turns, so that load from other work on the machine falls on all
-    of them alike.
+    of them alike, and each run is timed in this process's CPU time, which time spent
+    waiting for a core taken by other work does not count in.
     """
     best = dict.fromkeys(runs, float("inf"))
     results: dict[str, Any] = {}
     for _ in range(repeat):
         for name, fn in runs.items():
-            started = time.perf_counter()
+            started = time.process_time()
             results[name] = fn()
-            best[name] = min(best[name], time.perf_counter() - started)
+            best[name] = min(best[name], time.process_time() - started)
     return {name: (best[name], results[name]) for name in runs}
 
 

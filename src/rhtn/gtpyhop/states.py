@@ -30,6 +30,9 @@ _ATOMS = frozenset({str, int, float, bool, type(None), bytes, complex})
 _ATOMS_OR_TUPLE = _ATOMS | {tuple}
 _TUPLES = frozenset({tuple})
 _chain = itertools.chain.from_iterable
+_all_atoms = _ATOMS.issuperset
+_all_tuples = _TUPLES.issuperset
+_new = object.__new__
 
 
 def copy_state(state: Any) -> Any:
@@ -43,28 +46,31 @@ def copy_state(state: Any) -> Any:
         source = state.__dict__
     except AttributeError:
         return copy.deepcopy(state)
-    new = object.__new__(type(state))
+    new = _new(type(state))
     target = new.__dict__
-    memo: dict[int, Any] = {}
-    atoms = _ATOMS
+    memo: dict[int, Any] | None = None
     for name, value in source.items():
         kind = type(value)
-        if kind in atoms:
+        if kind is dict:
+            values = value.values()
+            if _all_atoms(map(type, values)) or (
+                _all_tuples(map(type, values)) and _all_atoms(map(type, _chain(values)))
+            ):
+                # The usual state variable, a dict of atoms or of tuples of atoms (cells),
+                # inline: every action pays for this copy. Each check is one C-level pass.
+                if memo is None:
+                    memo = {}
+                done = memo.get(id(value))
+                if done is None:
+                    done = memo[id(value)] = value.copy()
+                target[name] = done
+                continue
+        elif kind in _ATOMS:
             target[name] = value
-        elif kind is dict and (atoms.issuperset(map(type, value.values())) or (
-            _TUPLES.issuperset(map(type, value.values()))
-            and atoms.issuperset(map(type, _chain(value.values())))
-        )):
-            # The usual state variable, a dict of atoms or of tuples of atoms (cells),
-            # inline: a third of the time of going through _copy, which matters because
-            # every action pays for it. Both checks are one C-level pass.
-            key = id(value)
-            done = memo.get(key)
-            if done is None:
-                done = memo[key] = value.copy()
-            target[name] = done
-        else:
-            target[name] = _copy(value, memo)
+            continue
+        if memo is None:
+            memo = {}
+        target[name] = _copy(value, memo)
     return new
 
 
