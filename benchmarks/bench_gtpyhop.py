@@ -3,8 +3,8 @@
 Offline: GTPyhop's own blocks-world example domains (blocks_htn, blocks_hgn, blocks_gtn
 from gtpyhop-examples, unchanged) plan seeded random blocks-world instances of 10 to
 100 blocks, once with GTPyhop 2.0.2 and once with the very same domain modules loaded
-through rhtn.gtpyhop. Plans are asserted identical; the figure is time per planned
-action, the best of ``--repeat`` runs.
+through rhtn.gtpyhop. Plans are asserted identical; the figure is CPU time per planned
+action, the best of ``--repeat`` samples (see :func:`best_times`).
 
 Online: O-RESCHU episodes (rhtn.worlds.Oreschu, SPEC section 2) with the Adaptive
 agent. At every decision the same state is decided four ways, and the four decisions
@@ -89,20 +89,34 @@ def instance(api: Any, n: int, seed: int) -> tuple[Any, Any]:
     return state, goal
 
 
-def best_times(runs: dict[str, Callable[[], Any]], repeat: int) -> dict[str, tuple[float, Any]]:
-    """The fastest of ``repeat`` runs of each function (seconds of CPU) and its last result.
+SAMPLE_SECONDS = 0.002
+"""How long one timed sample lasts at least: short runs are repeated within a sample, so
+that the clock's own cost and the call around the run weigh the same on every planner."""
 
-    The functions take turns, so that load from other work on the machine falls on all
-    of them alike, and each run is timed in this process's CPU time, which time spent
-    waiting for a core taken by other work does not count in.
+
+def best_times(runs: dict[str, Callable[[], Any]], repeat: int) -> dict[str, tuple[float, Any]]:
+    """The fastest of ``repeat`` samples of each function (CPU seconds a run) and its result.
+
+    Each function first runs once untimed (its result is returned), which also sets how
+    many runs its samples take (enough for :data:`SAMPLE_SECONDS`). The functions take
+    turns, so that load from other work on the machine falls on all of them alike, and
+    samples are timed in this process's CPU time, which time spent waiting for a core
+    taken by other work does not count in.
     """
-    best = dict.fromkeys(runs, float("inf"))
     results: dict[str, Any] = {}
+    calls: dict[str, int] = {}
+    for name, fn in runs.items():
+        started = time.process_time()
+        results[name] = fn()
+        calls[name] = max(1, int(SAMPLE_SECONDS / max(time.process_time() - started, 1e-6)))
+    best = dict.fromkeys(runs, float("inf"))
     for _ in range(repeat):
         for name, fn in runs.items():
+            count = calls[name]
             started = time.process_time()
-            results[name] = fn()
-            best[name] = min(best[name], time.process_time() - started)
+            for _ in range(count):
+                fn()
+            best[name] = min(best[name], (time.process_time() - started) / count)
     return {name: (best[name], results[name]) for name in runs}
 
 
