@@ -320,7 +320,10 @@ def _ground_guard(
         facts: Any = layout.rigid(predicate)
         if ground:
             return (ids in facts) is must
-        return not must or any(_matches(f, ids) for f in facts)
+        if not must:
+            return True
+        bound = tuple(i for i, v in enumerate(ids) if v is not None)
+        return tuple(v for v in ids if v is not None) in layout.static_index(predicate, bound)
     if not ground and not must:
         return True
     return layout.table[predicate], must, ids
