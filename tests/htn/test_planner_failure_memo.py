@@ -12,6 +12,9 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
 import rhtn
 from rhtn.htn.planner import seek_first_action, to_cells
 
@@ -137,3 +140,31 @@ def test_a_refusal_by_accept_is_not_remembered():
     assert found is not None
     assert found.action == ("drive", "T", "Y")
     assert rhtn.htn.planner.from_cells(found.rest) == [("honk",)]
+
+
+PLACES = ["p0", "p1", "p2", "p3", "p4", "p5"]
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    roads=st.lists(st.tuples(st.sampled_from(PLACES), st.sampled_from(PLACES)),
+                   max_size=14, unique=True),
+    start=st.sampled_from(PLACES),
+    ways=st.lists(st.lists(st.one_of(st.sampled_from(PLACES).map(lambda p: ("get_to", p)),
+                                     st.just(("fail",)), st.just(("honk",))),
+                           max_size=3),
+                  min_size=1, max_size=4),
+)
+def test_the_memo_never_changes_the_plan_found(roads: Roads, start: str,
+                                               ways: list[list[tuple[str, ...]]]):
+    # The memo prunes only searches that would fail: depth first, the search meets the
+    # same first plan with it and without it, after no more expansions.
+    found = []
+    for memo in (True, False):
+        d = with_top(roads_domain(roads, memo=memo), *ways)
+        found.append(rhtn.decompose(d, start, [("top",), ("top",)], max_expansions=200_000))
+    remembered, plain = found
+    assert (remembered is None) == (plain is None)
+    if remembered is not None and plain is not None:
+        assert remembered.plan == plain.plan
+        assert remembered.expansions <= plain.expansions
