@@ -154,14 +154,17 @@ PLACES = ["p0", "p1", "p2", "p3", "p4", "p5"]
                                      st.just(("fail",)), st.just(("honk",))),
                            max_size=3),
                   min_size=1, max_size=4),
+    visits=st.booleans(),
 )
 def test_the_memo_never_changes_the_plan_found(roads: Roads, start: str,
-                                               ways: list[list[tuple[str, ...]]]):
+                                               ways: list[list[tuple[str, ...]]], visits: bool):
     # The memo prunes only searches that would fail: depth first, the search meets the
-    # same first plan with it and without it, after no more expansions.
+    # same first plan with it and without it, after no more expansions; with the pruning
+    # of task-list cells met again (remember_visits, as HDDL has it) too.
     found = []
     for memo in (True, False):
         d = with_top(roads_domain(roads, memo=memo), *ways)
+        d.remember_visits = visits
         found.append(rhtn.decompose(d, start, [("top",), ("top",)], max_expansions=200_000))
     remembered, plain = found
     assert (remembered is None) == (plain is None)

@@ -436,7 +436,7 @@ def _search(
                         if frames:
                             revisits.depend(frames[-1], (ancestor,))
                     elif remember and index == 0:
-                        entries = failed.get((task, key))
+                        entries = failed.get((task, key)) if failed else None
                         causes = None if entries is None else revisits.known_failure(
                             entries, state, mark, marks_by_key)
                         if causes is not None:
