@@ -33,7 +33,9 @@ and the online :class:`rhtn.Agent` like any domain written in Python:
   :attr:`rhtn.Domain.revisit_tasks`): a task met again on its own branch in the same
   state is not decomposed again; and (``remember_visits``) neither is one met again
   anywhere with the same rest of the task list in an equal state: symmetric bindings
-  (walking couples in another order, say) then cost one search, not one each.
+  (walking couples in another order, say) then cost one search, not one each; and
+  (``remember_failures``, see :mod:`rhtn.htn.revisits`) neither is one whose search
+  from an equal state failed before, under ancestors that are on the branch again.
 """
 
 from __future__ import annotations
