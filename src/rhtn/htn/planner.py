@@ -28,7 +28,7 @@ from typing import Any
 from rhtn.errors import BudgetExceeded, DomainError
 from rhtn.htn import revisits
 from rhtn.htn.domain import Domain, Method
-from rhtn.htn.revisits import Frame, MarkIndex, drop_marks, find_on_branch, new_mark
+from rhtn.htn.revisits import DEPTH, Frame, MarkIndex, drop_marks, find_on_branch, new_mark
 from rhtn.htn.tasks import Task, check_task, is_task
 from rhtn.limits import check_max_expansions, check_time_limit
 
@@ -428,15 +428,15 @@ def _search(
                         else:
                             visited.add(seen_key)
                             kept.append(cells)  # keeps id(cells) from being reused
-                    key = hash(state)
-                    same = marks_by_key.get((task, key))
+                    key = (task, hash(state))
+                    same = marks_by_key.get(key)
                     ancestor = None if same is None else find_on_branch(same, mark, state)
                     if ancestor is not None:
                         index = len(task_methods)
                         if frames:
                             revisits.depend(frames[-1], (ancestor,))
                     elif remember and index == 0:
-                        entries = failed.get((task, key)) if failed else None
+                        entries = failed.get(key) if failed else None
                         causes = None if entries is None else revisits.known_failure(
                             entries, state, mark, marks_by_key)
                         if causes is not None:
@@ -446,15 +446,14 @@ def _search(
                             if frames and causes:
                                 revisits.depend(frames[-1], causes)
                         else:
-                            frame = [len(choices), task, key, state, 0, None, rest, True, None]
-                            mark = new_mark(task, key, state, mark, marks_by_key, mark_log,
-                                            frame)
-                            frame[revisits.DEPTH] = mark[4]
+                            frame = [len(choices), key, state, 0, None, rest, True, None]
+                            mark = new_mark(key, state, mark, marks_by_key, mark_log, frame)
+                            frame[DEPTH] = mark[4]
                             frames.append(frame)
                             open_frames.append(frame)
                             watch = rest
                     else:
-                        mark = new_mark(task, key, state, mark, marks_by_key, mark_log)
+                        mark = new_mark(key, state, mark, marks_by_key, mark_log)
         else:
             task, parent, rest, index, pending, marks_before = resume
             resume = None
@@ -465,7 +464,7 @@ def _search(
                 if task[0] in revisit:
                     # A resumed guarded task's frame is the innermost: the ones begun
                     # below it were closed when the search backtracked to it.
-                    mark = new_mark(task, hash(state), state, mark, marks_by_key, mark_log,
+                    mark = new_mark((task, hash(state)), state, mark, marks_by_key, mark_log,
                                     frames[-1] if remember else None)
             if pending is not None:
                 # A method that yields its decompositions lazily: its next one comes before

@@ -39,12 +39,12 @@ MarkIndex = dict[tuple[Task, int], list[Mark]]
 """The live marks by (task, state hash), oldest first."""
 
 Frame = list[Any]
-"""The search of one guarded task: ``[choice count at its start, task, state hash, state,
-its mark's depth, its causes so far (by id) or None, the rest of the task list after it,
-whether the search has not reached that rest yet, the memo entries naming it as a cause
-(with the id of the mark they name) or None]``."""
+"""The search of one guarded task: ``[choice count at its start, (task, state hash),
+state, its mark's depth, its causes so far (by id) or None, the rest of the task list
+after it, whether the search has not reached that rest yet, the memo entries naming it as
+a cause (with the id of the mark they name) or None]``."""
 
-START, TASK, KEY, STATE, DEPTH, CAUSES, REST, OPEN, DEPENDENTS = range(9)
+START, KEY, STATE, DEPTH, CAUSES, REST, OPEN, DEPENDENTS = range(8)
 
 Entry = list[Any]
 """A remembered failure: ``[state, causes by id, or None for none]``."""
@@ -58,10 +58,12 @@ NO_CELL = object()
 
 
 def new_mark(
-    task: Task, key: int, state: Any, up: Mark | None, marks_by_key: MarkIndex,
+    entry: tuple[Task, int], state: Any, up: Mark | None, marks_by_key: MarkIndex,
     mark_log: list[tuple[Task, int]], frame: Frame | None = None,
 ) -> Mark:
-    """A mark for ``task`` in ``state`` below ``up``, entered in the index of live marks."""
+    """A mark for ``entry`` (a task and the hash of ``state``) in ``state`` below ``up``,
+    entered in the index of live marks."""
+    task, key = entry
     if up is None:
         mark: Mark = (task, key, state, None, 0, None, frame)
     else:
@@ -74,7 +76,6 @@ def new_mark(
             further = jump[5] if jump[5] is not None else jump
             far = further if up[4] - jump[4] == jump[4] - further[4] else up
             mark = (task, key, state, up, up[4] + 1, far, frame)
-    entry = (task, key)
     same = marks_by_key.get(entry)
     if same is None:
         marks_by_key[entry] = [mark]
@@ -170,7 +171,7 @@ def close_frames(
             open_frames.pop()  # it is the innermost open frame: frames end innermost first
             watch = open_frames[-1][REST] if open_frames else NO_CELL
             entry: Entry = [frame[STATE], causes]
-            key = (frame[TASK], frame[KEY])
+            key = frame[KEY]
             entries = failed.get(key)
             if entries is None:
                 failed[key] = [entry]
