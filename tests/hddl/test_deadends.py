@@ -2,9 +2,17 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
+import pytest
+
 import rhtn
-from rhtn.hddl import parse_domain, parse_problem
+from rhtn.cli import main
+from rhtn.hddl import load, parse_domain, parse_problem
 from rhtn.hddl.deadends import compile_dead_end, tail_tasks, task_needs
+from rhtn.hddl.suite import default_root
+
+IPC = default_root(Path(__file__).resolve().parents[2])
 
 # A miniature of Multiarm-Blocksworld: `arrange` loops; `shuffle` (tried first) may take
 # a placed item out again, and `put` forgets the item's (todo ?i ?s) token, which no
@@ -143,3 +151,19 @@ def test_a_guard_with_an_open_argument_is_looked_for_in_the_state():
     plan_without, expansions_without = run(problem)
     assert plan == plan_without == PLAN
     assert (expansions, expansions_without) == (50, 353)
+
+
+def test_multiarm_pfile_02_010_is_planned_and_verified(tmp_path: Path) -> None:
+    # Without the check its depth-first search ran 2.7 M expansions in 30 s without a plan
+    # (a finished block unstacked again can never be stacked back: its goal_on is gone).
+    folder = IPC / "Multiarm-Blocksworld"
+    if not folder.is_dir():
+        pytest.skip(f"no IPC total-order benchmarks at {IPC} (set RHTN_HDDL_BENCHMARKS)")
+    files = [str(folder / "domain.hddl"), str(folder / "pfile_02_010.hddl")]
+    problem = load(*files)
+    found = rhtn.decompose(problem.domain, problem.state, problem.tasks,
+                           max_expansions=20_000)
+    assert found is not None
+    plan = tmp_path / "pfile_02_010.plan"
+    assert main(["plan", *files, "--out", str(plan)]) == 0
+    assert main(["verify", *files, str(plan)]) == 0
