@@ -13,10 +13,13 @@ behind at every hop) is about 2 M expansions with no plan in 10 s.
 So, when the problem has a goal, the unconditional stops of a task that has a directly
 recursive method (a subtask that is the task itself) are tried after the task's other
 methods, in their declared order. HyperTensioN's HDDL reader, given a goal, puts every
-task's recursive methods first; measured here that made Blocksworld-GTOHP p29-p30 and
-Monroe-Fully-Observable pfile19-20 three to four times slower (their base cases are
-tests), so only the unconditional stop moves. Only the order of the same decompositions
-changes: no plan is lost or added, and the goal is still checked after the plan.
+task's recursive methods first. That reorders tasks in nine of the suite's domains (this
+rule: Hiking and Robot) and moves base cases that test whether the loop is done; on the
+seven others it solved no more problems (same counts at 10 s), and side by side it cost
+a little where it differs (Blocksworld-GTOHP p30: 24,786 expansions against 23,700;
+Monroe-Fully-Observable pfile19: 7,246 against 7,199), so only the unconditional stop
+moves. Only the order of the same decompositions changes: no plan is lost or added, and
+the goal is still checked after the plan.
 ``build(..., goal_order=False)`` (:func:`rhtn.hddl.problem.build`) keeps the declared
 order, to measure what this buys.
 """
