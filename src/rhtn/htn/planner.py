@@ -244,7 +244,9 @@ def first_action(domain: Domain, state: Any, cells: Any, serial: int, limit: int
         if fn is not None:
             expansions += 1
             try:
-                new_state = fn(state, *task[1:])
+                # A one-argument action (each move of the grid worlds) is called without
+                # slicing its task: the slice and the star-call cost as much as a move.
+                new_state = fn(state, task[1]) if len(task) == 2 else fn(state, *task[1:])
             except TypeError:
                 _check_arity(domain, "action", name, fn, state, task, parent)
                 raise

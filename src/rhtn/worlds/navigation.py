@@ -422,7 +422,7 @@ def steer_around(
             domain, options, lambda after: distance(after.cells[agent]), tasks, rest
         )
     scored = [(task, distance(after.cells[agent])) for task, after in clean]
-    ties = ", ".join(tie_order(readings.repair_ties, memory.tie_draw(agent)))
+    ties = tie_order(readings.repair_ties, memory.tie_draw(agent))
     if lookahead <= 1:
         best, steps = min(scored, key=_distance)  # min keeps the first of equal distances
         note = _why(best, steps, scored, goal, ties)
@@ -444,9 +444,12 @@ def _distance(scored: tuple[Task, int]) -> int:
 
 def _why(
     best: Task, distance: int, scored: list[tuple[Task, int]], goal: int,
-    ties: str = "up, down, left, right",
+    ties: Sequence[str] = STEPS,
 ) -> str:
-    """``"9 steps from pink instead of 11"``: the choice against the next best safe move."""
+    """``"9 steps from pink instead of 11"``: the choice against the next best safe move.
+
+    ``ties`` is the order equal distances were broken in, named only when one was.
+    """
     where = f"{distance} step{'' if distance == 1 else 's'} from {goal_name(goal)}"
     others = [(task, d) for task, d in scored if task != best]
     if not others:
@@ -455,7 +458,7 @@ def _why(
     if other == distance:
         return (
             f"{where}, as close as {format_task(runner_up)} and first in the order "
-            f"{ties}"
+            f"{', '.join(ties)}"
         )
     return f"{where} instead of {other}"
 
