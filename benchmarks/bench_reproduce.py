@@ -13,6 +13,11 @@ Each is timed as wall-clock seconds and as CPU seconds (this process and its chi
 best of ``--repeat`` runs. Run: ``.venv/bin/python benchmarks/bench_reproduce.py``; it
 prints a Markdown table for BENCHMARKS.md, whose last column is the sweep/floor ratio.
 
+``--rows-digest`` only runs a serial sweep of the paper's grid and prints the sha256 of
+its stored rows (every column of every row, ordered by key, one ``str(row)`` a line), the
+check that a speed change kept every result: BENCHMARKS.md records the digest of the
+paper's grid (``af3ba2e7...``).
+
 With ``--end-to-end`` it then times ``rhtn reproduce`` itself, serially, on
 ``--replicates`` seed sets (default 5, the command's default) into a fresh directory,
 against the same replicates' sweeps alone (:func:`rhtn.lab.replicates.run_replicates`,
@@ -24,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import hashlib
 import os
 import resource
 import sys
@@ -117,6 +123,22 @@ def end_to_end(replicates: int, repeat: int) -> None:
         print(f"| {name} | {wall:.2f} | {cpu:.2f} | {cpu / sweeps_cpu:.2f} |")
 
 
+def rows_digest(grid: Grid) -> tuple[int, str]:
+    """(rows, sha256) of a serial sweep of ``grid``: every column, rows ordered by key."""
+    import sqlite3
+
+    with tempfile.TemporaryDirectory() as out:
+        path = run_sweep(grid, out, backend="serial", workers=1).path
+        db = sqlite3.connect(path)
+        try:
+            rows = db.execute(
+                "SELECT * FROM episodes ORDER BY world, agent, p, episode, config_hash"
+            ).fetchall()
+        finally:
+            db.close()
+    return len(rows), hashlib.sha256("\n".join(map(str, rows)).encode()).hexdigest()
+
+
 def _same_measures(grid: Grid) -> int:
     """How many episodes the direct loop and run_episode disagree on (should be 0)."""
     keys = ("ticks", "goals", "discrepancies", "penalty", "gold", "deaths")
@@ -139,7 +161,13 @@ def main() -> None:
                         help="replicates of the end-to-end part (default 5)")
     parser.add_argument("--only-end-to-end", action="store_true",
                         help="time only the end-to-end part")
+    parser.add_argument("--rows-digest", action="store_true",
+                        help="only print the sha256 of a serial sweep's stored rows")
     args = parser.parse_args()
+    if args.rows_digest:
+        count, digest = rows_digest(paper_grid())
+        print(f"{count} rows of a serial sweep of the paper's grid: sha256 {digest}")
+        return
     if args.only_end_to_end:
         end_to_end(args.replicates, args.repeat)
         return
