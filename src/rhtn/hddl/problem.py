@@ -20,6 +20,7 @@ from rhtn.hddl.deadends import add_dead_end_checks
 from rhtn.hddl.method_order import stops_last
 from rhtn.hddl.model import TRUE, Atom, DomainModel, Formula, ProblemModel
 from rhtn.hddl.reader import read_domain, read_problem
+from rhtn.hddl.seal_order import sealing_exits_first
 from rhtn.htn.domain import Domain
 from rhtn.htn.tasks import Task
 
@@ -79,7 +80,7 @@ def parse_problem(
 
     ``options`` are :func:`~rhtn.hddl.compiler.compile_problem`'s switches
     (``dejavu=False`` and the like, to measure what each buys), ``checkpoints``,
-    ``dead_ends``, ``goal_order`` and ``dead_subtasks`` (see :func:`build`).
+    ``dead_ends``, ``goal_order``, ``dead_subtasks`` and ``seal_order`` (see :func:`build`).
     """
     model = read_problem(text, domain, filename)
     return build(domain, model, **options)
@@ -88,7 +89,7 @@ def parse_problem(
 def build(
     domain: DomainModel, model: ProblemModel, *, checkpoints: bool = True,
     dead_ends: bool = True, goal_order: bool = True, dead_subtasks: bool = True,
-    **options: bool
+    seal_order: bool = True, **options: bool
 ) -> Problem:
     """Compile read models into a :class:`Problem` (``options`` as :func:`parse_problem`).
 
@@ -98,11 +99,14 @@ def build(
     ``goal_order=False`` keeps the declared method order when the problem has a goal
     (else a loop's unconditional stop comes last, :mod:`rhtn.hddl.method_order`);
     ``dead_subtasks=False`` keeps the decompositions with a subtask that can never be
-    decomposed (:mod:`rhtn.hddl.dead_subtasks`).
+    decomposed (:mod:`rhtn.hddl.dead_subtasks`); ``seal_order=False`` keeps a loop's
+    sealing exit where it is declared (else it is tried first, :mod:`rhtn.hddl.seal_order`).
     """
     compiled = compile_problem(domain, model, **options)
     if goal_order and model.goal != TRUE:
         stops_last(compiled.domain, domain)
+    if seal_order:
+        sealing_exits_first(compiled.domain, domain)
     if dead_subtasks:
         reject_dead_subtasks(compiled.domain, domain, model, compiled.layout)
     if dead_ends:
