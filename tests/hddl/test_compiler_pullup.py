@@ -31,7 +31,7 @@ def test_without_pullup_every_place_is_driven_to_first():
     plan, expansions = run(load(*FLEET, pullup=False))
     assert plan == ["drive t1 a b", "drive t1 b c", "drive t1 c d", "pick t1 d p1",
                     "drive t1 d c", "drive t1 c b", "drop t1 b p1"]
-    assert expansions == 156  # 159 without the failure memo
+    assert expansions == 138  # 159 without the failure memo
 
 
 def test_types_that_share_objects_keep_the_literal_out():

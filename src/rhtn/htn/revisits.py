@@ -16,11 +16,14 @@ fails again wherever every cause (an equal task in an equal state) is again an a
 on the branch: every prune it met happens again, and further marks only prune more.
 
 A cause is itself a frame still open above. When it fails in turn (without reaching its
-rest), the entries that name it are rewritten to name its own causes instead: were it
-not on the branch, the search would meet it and the memo would prune it under those. So
-a failure that only bumped into nodes of a dead end ends up depending on the dead end's
-way in alone (in a left-recursive path search, on the ancestors that cut it off), not on
-the whole path it was first met on.
+rest), it is remembered too, and a cause not found again on the branch stands for its own
+causes: were it not on the branch, the search would meet it and the memo would
+prune it under those. So a failure that only bumped into nodes of a dead end ends up
+depending on the dead end's way in alone (in a left-recursive path search, on the
+ancestors that cut it off), not on the whole path it was first met on. A cause stands for
+its causes when an entry is looked up, not by rewriting every entry that names it when it
+fails: the rewrites cost (entries naming it) x (its causes), which on a long dead end
+(Snake pb07) was most of the search's time.
 """
 
 from __future__ import annotations
@@ -41,10 +44,10 @@ MarkIndex = dict[tuple[Task, int], list[Mark]]
 Frame = list[Any]
 """The search of one guarded task: ``[choice count at its start, (task, state hash),
 state, its mark's depth, its causes so far (by id) or None, the rest of the task list
-after it, whether the search has not reached that rest yet, the memo entries naming it as
-a cause (with the id of the mark they name) or None]``."""
+after it, whether the search has not reached that rest yet, its remembered failure (an
+:data:`Entry`) once it failed without reaching its rest, else None]``."""
 
-START, KEY, STATE, DEPTH, CAUSES, REST, OPEN, DEPENDENTS = range(8)
+START, KEY, STATE, DEPTH, CAUSES, REST, OPEN, FAILURE = range(8)
 
 Entry = list[Any]
 """A remembered failure: ``[state, causes by id, or None for none]``."""
@@ -123,16 +126,37 @@ def known_failure(
         causes = entry[1]
         if causes is None:
             return []
-        found = []
-        for cause in causes.values():
-            same = marks_by_key.get((cause[0], cause[1]))
-            again = None if same is None else find_on_branch(same, mark, cause[2])
-            if again is None:
-                break
-            found.append(again)
-        else:
+        found: list[Mark] = []
+        if _met_again(causes.values(), mark, marks_by_key, found):
             return found
     return None
+
+
+def _met_again(
+    causes: Iterable[Mark], mark: Mark | None, marks_by_key: MarkIndex, found: list[Mark],
+) -> bool:
+    """True when every one of ``causes`` is met again above ``mark`` (its marks are added
+    to ``found``), or failed itself and its own causes are, recursively. Iterative: the
+    chain of causes can be as long as the branch."""
+    pending = list(causes)
+    seen: set[int] = set()
+    while pending:
+        cause = pending.pop()
+        if id(cause) in seen:
+            continue
+        seen.add(id(cause))
+        same = marks_by_key.get((cause[0], cause[1]))
+        again = None if same is None else find_on_branch(same, mark, cause[2])
+        if again is not None:
+            found.append(again)
+            continue
+        frame = cause[6]
+        failure = None if frame is None else frame[FAILURE]
+        if failure is None:
+            return False
+        if failure[1] is not None:
+            pending.extend(failure[1].values())
+    return True
 
 
 def depend(frame: Frame, causes: Iterable[Mark]) -> None:
@@ -162,8 +186,9 @@ def close_frames(
 ) -> Any:
     """End the frames begun after the first ``choices`` choice points: the search
     backtracked past their tasks, whose subtrees failed. Remember the failures of those
-    that never reached their rest, rewrite the entries naming them as a cause, and pass
-    their causes up to the enclosing frame. Returns the rest to watch for."""
+    that never reached their rest (on the frame too, for the entries that name it as a
+    cause), and pass their causes up to the enclosing frame. Returns the rest to watch
+    for."""
     while frames and frames[-1][START] > choices:
         frame = frames.pop()
         causes = frame[CAUSES]
@@ -177,29 +202,10 @@ def close_frames(
                 failed[key] = [entry]
             else:
                 entries.append(entry)
-            if causes is not None:
-                _name_causes(entry, causes.values())
-            dependents = frame[DEPENDENTS]
-            if dependents is not None:
-                replacing = [] if causes is None else list(causes.values())
-                for named, mark_id in dependents:
-                    if named[1].pop(mark_id, None) is not None:
-                        fresh = [c for c in replacing if id(c) not in named[1]]
-                        named[1].update((id(c), c) for c in fresh)
-                        _name_causes(named, fresh)
+            frame[FAILURE] = entry
         if causes is not None and frames:
             depend(frames[-1], causes.values())
-        # Entries may keep this frame's marks as causes: let go of what it held.
-        frame[REST] = frame[DEPENDENTS] = None
+        # Entries may keep this frame's mark as a cause: let go of the rest it held.
+        frame[REST] = None
     return watch
 
-
-def _name_causes(entry: Entry, causes: Iterable[Mark]) -> None:
-    """Tell the frames of ``causes`` that ``entry`` names them, to be rewritten when they
-    fail. A cause is an ancestor's mark, so its frame is still open."""
-    for cause in causes:
-        frame = cause[6]
-        if frame is not None:
-            if frame[DEPENDENTS] is None:
-                frame[DEPENDENTS] = []
-            frame[DEPENDENTS].append((entry, id(cause)))
