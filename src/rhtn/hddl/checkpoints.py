@@ -21,8 +21,8 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 from rhtn.hddl.compiler import BINDER_PREFIX, TOP, State
-from rhtn.hddl.conditions import Layout, conjuncts
-from rhtn.hddl.model import Atom, DomainModel, Not, ProblemModel, is_variable
+from rhtn.hddl.conditions import Layout, ground_literals
+from rhtn.hddl.model import DomainModel, ProblemModel, is_variable
 from rhtn.htn.domain import Domain, Method
 from rhtn.htn.tasks import Task
 
@@ -118,13 +118,7 @@ def add_checkpoints(
 def _goal_literals(problem: ProblemModel, layout: Layout) -> list[GoalLiteral]:
     """The goal's top-level ground literals over dynamic predicates."""
     out = []
-    for part in conjuncts(problem.goal):
-        positive = not isinstance(part, Not)
-        atom = part.formula if isinstance(part, Not) else part
-        if not isinstance(atom, Atom) or atom.predicate not in layout.table:
-            continue
-        if any(is_variable(t) for t in atom.args):
-            continue
+    for atom, positive in ground_literals(problem.goal, layout):
         fact = tuple(layout.object_id[t] for t in atom.args)
         out.append((layout.table[atom.predicate], fact, positive))
     return out

@@ -309,6 +309,17 @@ def conjuncts(formula: Formula) -> list[Formula]:
     return [formula]
 
 
+def ground_literals(formula: Formula, layout: Layout) -> Iterator[tuple[Atom, bool]]:
+    """The top-level ground literals of ``formula`` over dynamic predicates, each with True
+    when it is positive (what a goal check can test fact by fact; the rest is left out)."""
+    for part in conjuncts(formula):
+        positive = not isinstance(part, Not)
+        atom = part.formula if isinstance(part, Not) else part
+        if (isinstance(atom, Atom) and atom.predicate in layout.table
+                and not any(is_variable(t) for t in atom.args)):
+            yield atom, positive
+
+
 def compile_matcher(
     formulas: Sequence[Formula],
     slots: dict[str, int],

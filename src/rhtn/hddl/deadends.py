@@ -28,7 +28,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from rhtn.hddl.compiler import State
-from rhtn.hddl.conditions import Layout, conjuncts
+from rhtn.hddl.conditions import Layout, conjuncts, ground_literals
 from rhtn.hddl.model import (
     Atom,
     DomainModel,
@@ -184,13 +184,7 @@ def compile_dead_end(
     needs = task_needs(dm, problem)
     paired: dict[tuple[int, bool, int, bool], dict[Fact, list[Fact]]] = {}
     shared: dict[tuple[tuple[GroundGuard, ...], ...], list[tuple[int, Fact, bool]]] = {}
-    for part in conjuncts(problem.goal):
-        positive = not isinstance(part, Not)
-        atom = part.formula if isinstance(part, Not) else part
-        if not isinstance(atom, Atom) or atom.predicate not in layout.table:
-            continue
-        if any(is_variable(t) for t in atom.args):
-            continue
+    for atom, positive in ground_literals(problem.goal, layout):
         ways = _achievers(dm, atom, positive, needs, layout)
         if ways is None:
             continue  # some achiever needs nothing monotone: never dead
