@@ -7,14 +7,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hddl_plans import plan_names, verified
 
 from rhtn.hddl import load, parse_domain, parse_problem
 from rhtn.hddl.dead_subtasks import kept_instances
-from rhtn.hddl.plan_writer import plan_text
-from rhtn.hddl.problem import Problem
-from rhtn.hddl.search import SOLVED, UNSOLVABLE, solve
+from rhtn.hddl.search import UNSOLVABLE, solve
 from rhtn.hddl.suite import default_root
-from rhtn.hddl.verify import verify_files
 
 FILES = Path(__file__).parent / "files"
 DOMAIN = FILES / "trails-domain.hddl"
@@ -22,12 +20,6 @@ PROBLEM = FILES / "trails-problem.hddl"
 HIKING = default_root(Path(__file__).resolve().parents[2]) / "Hiking"
 
 UP = ["step ann start c1", "step ann c1 top", "nop"]
-
-
-def _plan(problem: Problem) -> tuple[list[str], int | None]:
-    outcome = solve(problem)
-    assert outcome.status == SOLVED and outcome.decomposition is not None
-    return [problem.name_task(a) for a in outcome.decomposition.plan], outcome.expansions
 
 
 def test_the_walks_kept_are_those_the_trails_allow():
@@ -45,14 +37,10 @@ def test_the_walks_kept_are_those_the_trails_allow():
 
 def test_the_dead_end_branch_is_never_entered(tmp_path: Path):
     # walk d1 top can never be decomposed, so stepping to d1 first is rejected at once.
-    assert _plan(load(DOMAIN, PROBLEM, dead_subtasks=False)) == (UP, 18)
+    assert plan_names(load(DOMAIN, PROBLEM, dead_subtasks=False)) == (UP, 18)
     problem = load(DOMAIN, PROBLEM)
-    assert _plan(problem) == (UP, 10)
-    outcome = solve(problem)
-    assert outcome.decomposition is not None
-    out = tmp_path / "fork.plan"
-    out.write_text(plan_text(problem, outcome.decomposition))
-    assert verify_files(str(DOMAIN), str(PROBLEM), str(out)).valid
+    assert plan_names(problem) == (UP, 10)
+    assert verified(problem, DOMAIN, PROBLEM, tmp_path / "fork.plan")
 
 
 def test_a_condition_the_analysis_cannot_read_is_assumed_to_hold():
@@ -61,7 +49,7 @@ def test_a_condition_the_analysis_cannot_read_is_assumed_to_hold():
         ":precondition (next ?from ?mid)", ":precondition (or (next ?from ?mid) (next ?mid ?from))")
     problem = parse_problem(PROBLEM.read_text().replace("(at ann start)", "(at ann d2)"),
                             parse_domain(text))
-    assert _plan(problem)[0] == [
+    assert plan_names(problem)[0] == [
         "step ann d2 d1", "step ann d1 start", "step ann start c1", "step ann c1 top", "nop"]
 
 
@@ -82,8 +70,5 @@ def test_hiking_s_forked_maps_are_planned_at_once(name: str, tmp_path: Path):
         pytest.skip(f"no IPC Hiking benchmark at {HIKING} (set RHTN_HDDL_BENCHMARKS)")
     domain, problem_file = HIKING / "domain.hddl", HIKING / f"{name}.hddl"
     problem = load(domain, problem_file)
-    outcome = solve(problem, max_expansions=50_000)
-    assert outcome.status == SOLVED and outcome.decomposition is not None
-    out = tmp_path / f"{name}.plan"
-    out.write_text(plan_text(problem, outcome.decomposition))
-    assert verify_files(str(domain), str(problem_file), str(out)).valid
+    assert verified(problem, domain, problem_file, tmp_path / f"{name}.plan",
+                    max_expansions=50_000)

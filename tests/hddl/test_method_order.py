@@ -7,13 +7,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hddl_plans import plan_names, verified
 
 from rhtn.hddl import load, parse_domain, parse_problem
 from rhtn.hddl.method_order import stops_last, unconditional_stops
-from rhtn.hddl.plan_writer import plan_text
-from rhtn.hddl.search import SOLVED, solve
+from rhtn.hddl.search import solve
 from rhtn.hddl.suite import default_root
-from rhtn.hddl.verify import verify_files
 
 FILES = Path(__file__).parent / "files"
 DOMAIN = FILES / "jar-domain.hddl"
@@ -28,36 +27,26 @@ def _problem(goal: str, **options: bool):
     return parse_problem(text, parse_domain(DOMAIN.read_text()), **options)
 
 
-def _plan(problem) -> tuple[list[str], int | None]:
-    outcome = solve(problem)
-    assert outcome.status == SOLVED and outcome.decomposition is not None
-    return [problem.name_task(a) for a in outcome.decomposition.plan], outcome.expansions
-
-
 def test_with_a_goal_the_unconditional_stop_comes_last(tmp_path: Path):
     problem = load(DOMAIN, PROBLEM)
     assert [m.name for m in problem.domain.methods["fill"]] == ["m-fill-more", "m-fill-stop"]
     # Stopping first, each level is checked against the goal at the end and backtracked.
-    assert _plan(load(DOMAIN, PROBLEM, goal_order=False)) == (BRIM, 19)
-    assert _plan(problem) == (BRIM, 11)
-    outcome = solve(problem)
-    assert outcome.decomposition is not None
-    out = tmp_path / "brim.plan"
-    out.write_text(plan_text(problem, outcome.decomposition))
-    assert verify_files(str(DOMAIN), str(PROBLEM), str(out)).valid
+    assert plan_names(load(DOMAIN, PROBLEM, goal_order=False)) == (BRIM, 19)
+    assert plan_names(problem) == (BRIM, 11)
+    assert verified(problem, DOMAIN, PROBLEM, tmp_path / "brim.plan")
 
 
 def test_the_order_loses_no_plan_where_stopping_early_was_right():
     # The goal is met after one bean: recursing first overshoots to l3 and backtracks,
     # dearer than the declared order here, but it finds the same plan.
-    assert _plan(_problem("(:goal (at l1))", goal_order=False)) == (["add l0 l1", "nop"], 9)
-    assert _plan(_problem("(:goal (at l1))")) == (["add l0 l1", "nop"], 19)
+    assert plan_names(_problem("(:goal (at l1))", goal_order=False)) == (["add l0 l1", "nop"], 9)
+    assert plan_names(_problem("(:goal (at l1))")) == (["add l0 l1", "nop"], 19)
 
 
 def test_without_a_goal_the_declared_order_stays():
     problem = _problem("")
     assert [m.name for m in problem.domain.methods["fill"]] == ["m-fill-stop", "m-fill-more"]
-    assert _plan(problem) == (["nop"], 3)
+    assert plan_names(problem) == (["nop"], 3)
 
 
 def test_stops_last_names_the_tasks_it_reordered():
@@ -94,8 +83,4 @@ def test_hiking_p22_walks_every_couple_on_the_first_descent(tmp_path: Path):
     # With nop first this is millions of expansions (a timeout at 10 s).
     assert solve(load(domain, problem_file, goal_order=False), max_expansions=20_000).status \
         == "out-of-expansions"
-    outcome = solve(problem, max_expansions=20_000)
-    assert outcome.status == SOLVED and outcome.decomposition is not None
-    out = tmp_path / "p22.plan"
-    out.write_text(plan_text(problem, outcome.decomposition))
-    assert verify_files(str(domain), str(problem_file), str(out)).valid
+    assert verified(problem, domain, problem_file, tmp_path / "p22.plan", max_expansions=20_000)

@@ -7,13 +7,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hddl_plans import plan_names, verified
 
 from rhtn.hddl import load, parse_domain, parse_problem
-from rhtn.hddl.plan_writer import plan_text
 from rhtn.hddl.seal_order import sealing_exits, sealing_exits_first
-from rhtn.hddl.search import SOLVED, solve
+from rhtn.hddl.search import solve
 from rhtn.hddl.suite import default_root
-from rhtn.hddl.verify import verify_files
 
 FILES = Path(__file__).parent / "files"
 DOMAIN = FILES / "seal-domain.hddl"
@@ -21,26 +20,14 @@ PROBLEM = FILES / "seal-problem.hddl"
 ASSEMBLY = default_root(Path(__file__).resolve().parents[2]) / "AssemblyHierarchical"
 
 
-def _plan(problem) -> tuple[list[str], int | None]:
-    outcome = solve(problem)
-    assert outcome.status == SOLVED and outcome.decomposition is not None
-    return [problem.name_task(a) for a in outcome.decomposition.plan], outcome.expansions
-
-
-def _verified(problem, domain: Path, problem_file: Path, out: Path) -> bool:
-    outcome = solve(problem)
-    assert outcome.decomposition is not None
-    out.write_text(plan_text(problem, outcome.decomposition))
-    return verify_files(str(domain), str(problem_file), str(out)).valid
-
-
 def test_the_sealing_exit_is_tried_first_and_checks_each_board(tmp_path: Path):
     problem = load(DOMAIN, PROBLEM)
     assert [m.name for m in problem.domain.methods["search"]] == [
         "m-seal-and-check", "m-turn-on", "m-turn-off"]
     # Checked when entered, the board with s3 on is taken as soon as it is reached.
-    assert _plan(problem) == (["turn-on s1", "turn-on s2", "turn-on s3", "seal", "confirm"], 15)
-    assert _verified(problem, DOMAIN, PROBLEM, tmp_path / "first.plan")
+    assert plan_names(problem) == (
+        ["turn-on s1", "turn-on s2", "turn-on s3", "seal", "confirm"], 15)
+    assert verified(problem, DOMAIN, PROBLEM, tmp_path / "first.plan")
 
 
 def test_seal_order_false_keeps_the_declared_order(tmp_path: Path):
@@ -48,9 +35,9 @@ def test_seal_order_false_keeps_the_declared_order(tmp_path: Path):
     assert [m.name for m in problem.domain.methods["search"]] == [
         "m-turn-on", "m-turn-off", "m-seal-and-check"]
     # Checked only after every board below it failed: a longer walk, the same kind of plan.
-    assert _plan(problem) == (["turn-on s1", "turn-on s2", "turn-on s3", "turn-off s1",
+    assert plan_names(problem) == (["turn-on s1", "turn-on s2", "turn-on s3", "turn-off s1",
                                "turn-off s2", "turn-on s1", "seal", "confirm"], 30)
-    assert _verified(problem, DOMAIN, PROBLEM, tmp_path / "declared.plan")
+    assert verified(problem, DOMAIN, PROBLEM, tmp_path / "declared.plan")
 
 
 def test_sealing_exits_first_names_the_tasks_it_reordered():
@@ -103,9 +90,5 @@ def test_assembly_depth03_is_found_checking_each_state(tmp_path: Path):
     # Declared order: each state is checked after all below it (a timeout at 10 s).
     assert solve(load(domain, problem_file, seal_order=False), max_expansions=20_000).status \
         == "out-of-expansions"
-    problem = load(domain, problem_file)
-    outcome = solve(problem, max_expansions=20_000)
-    assert outcome.status == SOLVED and outcome.decomposition is not None
-    out = tmp_path / "depth03.plan"
-    out.write_text(plan_text(problem, outcome.decomposition))
-    assert verify_files(str(domain), str(problem_file), str(out)).valid
+    assert verified(load(domain, problem_file), domain, problem_file, tmp_path / "depth03.plan",
+                    max_expansions=20_000)
