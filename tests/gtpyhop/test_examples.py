@@ -27,6 +27,7 @@ import pytest
 
 import rhtn.gtpyhop as rg
 from block_towers import random_towers
+from reference_gtpyhop import recursive_planning
 
 gtpyhop = pytest.importorskip("gtpyhop")
 gtpyhop_main = importlib.import_module("gtpyhop.main")
@@ -229,13 +230,7 @@ def test_random_blocks_problems_plan_as_gtpyhop_2_0_2_plans_them(example, pose):
     theirs = importlib.import_module(f"gtpyhop.examples.{example}").the_domain
     with contextlib.redirect_stdout(io.StringIO()):
         ours = rg.import_unchanged(f"gtpyhop.examples.{example}").the_domain
-    strategy, verbose = gtpyhop_main._current_seek_plan, gtpyhop_main.verbose
-    current = gtpyhop.get_current_domain()
-    try:
-        gtpyhop_main.verbose = 0
-        gtpyhop.set_current_domain(theirs)
-        with contextlib.redirect_stdout(io.StringIO()):
-            gtpyhop.set_recursive_planning(True)
+    with recursive_planning(theirs):
         for seed in range(8):
             n = 6 + 2 * seed
             their_state, their_goal = _blocks_problem(gtpyhop, n, seed)
@@ -243,9 +238,6 @@ def test_random_blocks_problems_plan_as_gtpyhop_2_0_2_plans_them(example, pose):
             expected = gtpyhop.find_plan(their_state, pose(their_goal))
             assert expected, (example, seed)
             assert rg.find_plan(our_state, pose(our_goal), domain=ours) == expected, seed
-    finally:
-        gtpyhop_main._current_seek_plan, gtpyhop_main.verbose = strategy, verbose
-        gtpyhop_main.current_domain = current
 
 
 # gtpyhop-examples' IPC-2020 total-order translations. Blocksworld-GTOHP puts a ('nop',)
@@ -264,16 +256,8 @@ def test_ipc_2020_problems_plan_as_gtpyhop_2_0_2_with_unchanging_nops_kept(name)
     with contextlib.redirect_stdout(io.StringIO()):
         theirs = importlib.import_module(package)
         ours = rg.import_unchanged(package)
-    strategy, verbose = gtpyhop_main._current_seek_plan, gtpyhop_main.verbose
-    current = gtpyhop.get_current_domain()
-    limit = sys.getrecursionlimit()
     compared = 0
-    try:
-        sys.setrecursionlimit(max(limit, 20_000))
-        gtpyhop_main.verbose = 0
-        gtpyhop.set_current_domain(theirs.the_domain)
-        with contextlib.redirect_stdout(io.StringIO()):
-            gtpyhop.set_recursive_planning(True)
+    with recursive_planning(theirs.the_domain):
         their_problems, our_problems = theirs.get_problems(), ours.get_problems()
         for problem in sorted(their_problems):
             if int("".join(c for c in problem if c.isdigit())) > up_to:
@@ -289,8 +273,4 @@ def test_ipc_2020_problems_plan_as_gtpyhop_2_0_2_with_unchanging_nops_kept(name)
             assert _drop_unchanging(plan, our_state, ours.the_domain) == reference, problem
             assert [a for a in plan if a != ("nop",)] == reference, problem
             compared += 1
-    finally:
-        sys.setrecursionlimit(limit)
-        gtpyhop_main._current_seek_plan, gtpyhop_main.verbose = strategy, verbose
-        gtpyhop_main.current_domain = current
     assert compared >= 9

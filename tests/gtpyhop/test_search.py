@@ -17,6 +17,7 @@ import pytest
 
 import rhtn.gtpyhop as gtpyhop
 from block_towers import random_towers
+from reference_gtpyhop import recursive_planning
 from rhtn.errors import BudgetExceeded, DomainError
 from rhtn.gtpyhop import search
 from rhtn.gtpyhop.adapter import to_tasks
@@ -155,28 +156,18 @@ def test_a_method_result_with_lists_is_normalised_and_planned(domain):
 def test_the_benchmarks_grid_walks_plan_as_gtpyhop_2_0_2_and_rhtns_own_api(monkeypatch):
     gtpyhop_202 = pytest.importorskip("gtpyhop")
     import importlib
-    import sys
     from pathlib import Path
 
     import rhtn
 
     monkeypatch.setenv("GTPYHOP_QUIET", "true")
     monkeypatch.syspath_prepend(str(Path(__file__).parents[2] / "benchmarks"))
-    limit = sys.getrecursionlimit()
     with contextlib.redirect_stdout(io.StringIO()):
         bench = importlib.import_module("bench_gtpyhop")
         theirs = importlib.import_module("gtpyhop_gridwalk")
         ours = gtpyhop.import_unchanged("gtpyhop_gridwalk")
     native = bench.native_walk_domain()
-    main = importlib.import_module("gtpyhop.main")
-    strategy, verbose = main._current_seek_plan, main.verbose
-    current = gtpyhop_202.get_current_domain()
-    try:
-        sys.setrecursionlimit(max(limit, 20_000))
-        main.verbose = 0
-        gtpyhop_202.set_current_domain(theirs.the_domain)
-        with contextlib.redirect_stdout(io.StringIO()):
-            gtpyhop_202.set_recursive_planning(True)
+    with recursive_planning(theirs.the_domain):
         for agents, steps in bench.WALKS:
             for seed in range(2):
                 starts, goals = bench.walk_problem(agents, steps, seed)
@@ -188,10 +179,6 @@ def test_the_benchmarks_grid_walks_plan_as_gtpyhop_2_0_2_and_rhtns_own_api(monke
                 assert gtpyhop.find_plan(state, todo, domain=ours.the_domain) == expected
                 assert rhtn.find_plan(native, tuple(starts), todo) == expected
                 assert state.loc == dict(enumerate(starts))
-    finally:
-        sys.setrecursionlimit(limit)
-        main._current_seek_plan, main.verbose = strategy, verbose
-        main.current_domain = current
 
 
 def test_a_goal_on_a_missing_variable_fails_as_in_the_compiled_domain(domain):
