@@ -36,7 +36,7 @@ def unconditional_stops(dm: DomainModel) -> frozenset[str]:
     A method is one when it has no precondition and no constraints, all its subtasks
     are actions without preconditions, and its task has a directly recursive method.
     """
-    looping = {m.task.name for m in dm.methods if any(s.name == m.task.name for s in m.subtasks)}
+    looping = {m.task.name for m in dm.methods if is_recursive(m)}
     return frozenset(m.name for m in dm.methods
                      if m.task.name in looping and _always_applies(m, dm))
 
@@ -47,15 +47,27 @@ def stops_last(domain: Domain, dm: DomainModel) -> tuple[str, ...]:
     ``domain`` is the compiled domain (its methods named as the HDDL methods); its
     methods' order changes in place. Returns the tasks whose order changed.
     """
-    stops = unconditional_stops(dm)
+    return reorder_methods(domain, unconditional_stops(dm), first=False)
+
+
+def reorder_methods(domain: Domain, names: frozenset[str], *, first: bool) -> tuple[str, ...]:
+    """Move the methods called ``names`` before (``first``) or after their tasks' other
+    methods, in place, each group keeping its declared order; returns the tasks whose
+    order changed."""
     changed = []
     for task, methods in domain.methods.items():
-        ordered = (*(m for m in methods if m.name not in stops),
-                   *(m for m in methods if m.name in stops))
+        moved = tuple(m for m in methods if m.name in names)
+        kept = tuple(m for m in methods if m.name not in names)
+        ordered = moved + kept if first else kept + moved
         if ordered != methods:
             domain.methods[task] = ordered
             changed.append(task)
     return tuple(changed)
+
+
+def is_recursive(method: Method) -> bool:
+    """True when one of ``method``'s subtasks is its own task (directly recursive)."""
+    return any(s.name == method.task.name for s in method.subtasks)
 
 
 def _always_applies(method: Method, dm: DomainModel) -> bool:

@@ -30,7 +30,7 @@ keeps the declared order, to measure what this buys.
 
 from __future__ import annotations
 
-from rhtn.hddl.method_order import unconditional_stops
+from rhtn.hddl.method_order import is_recursive, reorder_methods, unconditional_stops
 from rhtn.hddl.model import And, Atom, DomainModel, Formula, Method, Not, is_variable
 from rhtn.htn.domain import Domain
 
@@ -52,7 +52,7 @@ def sealing_exits(dm: DomainModel) -> frozenset[str]:
         by_task.setdefault(m.task.name, []).append(m)
     found: set[str] = set()
     for task, methods in by_task.items():
-        recursive = [m for m in methods if _recursive(m)]
+        recursive = [m for m in methods if is_recursive(m)]
         if not recursive:
             continue
         loop_actions = _reachable_actions(dm, by_task, recursive, task)
@@ -80,19 +80,7 @@ def sealing_exits_first(domain: Domain, dm: DomainModel) -> tuple[str, ...]:
     methods' order changes in place, the others keeping their relative order. Returns
     the tasks whose order changed.
     """
-    exits = sealing_exits(dm)
-    changed = []
-    for task, methods in domain.methods.items():
-        ordered = (*(m for m in methods if m.name in exits),
-                   *(m for m in methods if m.name not in exits))
-        if ordered != methods:
-            domain.methods[task] = ordered
-            changed.append(task)
-    return tuple(changed)
-
-
-def _recursive(method: Method) -> bool:
-    return any(s.name == method.task.name for s in method.subtasks)
+    return reorder_methods(domain, sealing_exits(dm), first=True)
 
 
 def _reachable_actions(dm: DomainModel, by_task: dict[str, list[Method]],
