@@ -8,7 +8,21 @@ import importlib
 import io
 import sys
 from collections.abc import Iterator
+from types import ModuleType
 from typing import Any
+
+
+def import_reference(name: str) -> ModuleType:
+    """GTPyhop 2.0.2's own module ``name`` (one of its examples), imported as GTPyhop does,
+    with ``sys.path`` put back afterwards: GTPyhop's example packages append ``"../"`` to
+    it on import, which would make whatever lies beside the working directory importable
+    for every later test (a clone in /tmp then finds Ray's ``/tmp/ray`` session folder as
+    a namespace package ``ray``, and the Ray tests run without Ray instead of skipping)."""
+    before = list(sys.path)
+    try:
+        return importlib.import_module(name)
+    finally:
+        sys.path[:] = before
 
 
 @contextlib.contextmanager

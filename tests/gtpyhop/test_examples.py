@@ -27,7 +27,7 @@ import pytest
 
 import rhtn.gtpyhop as rg
 from block_towers import random_towers
-from reference_gtpyhop import recursive_planning
+from reference_gtpyhop import import_reference, recursive_planning
 
 gtpyhop = pytest.importorskip("gtpyhop")
 gtpyhop_main = importlib.import_module("gtpyhop.main")
@@ -133,7 +133,7 @@ def runs() -> dict[str, tuple[Record, Record]]:
             gtpyhop.set_recursive_planning(True)
         for name, entry in EXAMPLES.items():
             with contextlib.redirect_stdout(io.StringIO()):
-                theirs_module = importlib.import_module(f"gtpyhop.examples.{name}")
+                theirs_module = import_reference(f"gtpyhop.examples.{name}")
                 ours_module = rg.import_unchanged(f"gtpyhop.examples.{name}")
             theirs = _run(theirs_module, entry, gtpyhop, gtpyhop.get_current_domain)
             ours = _run(ours_module, entry, rg, rg.get_current_domain)
@@ -227,7 +227,7 @@ def _blocks_problem(api: Any, n: int, seed: int) -> tuple[Any, Any]:
     ("blocks_gtn", lambda goal: [goal]),
 ])
 def test_random_blocks_problems_plan_as_gtpyhop_2_0_2_plans_them(example, pose):
-    theirs = importlib.import_module(f"gtpyhop.examples.{example}").the_domain
+    theirs = import_reference(f"gtpyhop.examples.{example}").the_domain
     with contextlib.redirect_stdout(io.StringIO()):
         ours = rg.import_unchanged(f"gtpyhop.examples.{example}").the_domain
     with recursive_planning(theirs):
@@ -254,7 +254,7 @@ def test_ipc_2020_problems_plan_as_gtpyhop_2_0_2_with_unchanging_nops_kept(name)
     attribute, up_to = IPC_DOMAINS[name]
     package = f"gtpyhop.examples.ipc-2020-total-order.{name}"
     with contextlib.redirect_stdout(io.StringIO()):
-        theirs = importlib.import_module(package)
+        theirs = import_reference(package)
         ours = rg.import_unchanged(package)
     compared = 0
     with recursive_planning(theirs.the_domain):
