@@ -7,8 +7,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from hddl_plans import plan_names, verified
 
+from hddl_plans import plan_names, verified
 from rhtn.hddl import load, parse_domain, parse_problem
 from rhtn.hddl.seal_order import sealing_exits, sealing_exits_first
 from rhtn.hddl.search import solve
