@@ -17,7 +17,7 @@ from typing import Any
 from rhtn.errors import ConfigError, DomainError, KeptViolationError, RepairLoopError
 from rhtn.htn.domain import Domain
 from rhtn.htn.planner import FirstAction, first_action, from_cells, seek_first_action, to_cells
-from rhtn.htn.tasks import Task, check_task
+from rhtn.htn.tasks import Task, check_task, is_task
 from rhtn.limits import DEFAULT_DECISION_EXPANSIONS, check_max_expansions
 from rhtn.rebel.decision import (
     ABANDONED,
@@ -34,7 +34,7 @@ from rhtn.rebel.decision import (
 )
 from rhtn.rebel.directives import IMMEDIATE, PROJECTED, Discrepancy
 from rhtn.rebel.policies import PolicyLike, as_policy
-from rhtn.rebel.repairs import Abandon, as_response
+from rhtn.rebel.repairs import Abandon, Repair, Response, as_response
 
 
 class Agent:
@@ -170,7 +170,8 @@ class Agent:
         :meth:`_checked`, which checks again from the same found action (directive
         predicates are functions of the state). ``ignored=False`` is for a caller that
         keeps no events: a policy that heeds no directive then checks none, since what it
-        would record (``ignored`` events) changes nothing it does.
+        would record (``ignored`` events) changes nothing it does, and :meth:`_checked`
+        builds no event (its ``record``).
         """
         self._serial += 1
         cells = self._cells
@@ -191,59 +192,66 @@ class Agent:
         if directives:
             heeds = self.policy.heeds_directives
             if heeds and self.lookahead != 1:
-                return self._checked(state, FirstAction(*found))
+                return self._checked(state, FirstAction(*found), record=ignored)
             if heeds or ignored:
                 name = self.name
                 projected = found[1]
                 for directive in directives:
                     if directive.predicate(state, name) or directive.predicate(projected, name):
-                        return self._checked(state, FirstAction(*found))
+                        return self._checked(state, FirstAction(*found), record=ignored)
         self._cells = found[2]
         return ACTED, action, found[3], ()
 
     def _checked(
-        self, state: Any, found: FirstAction | None
+        self, state: Any, found: FirstAction | None, *, record: bool = True
     ) -> tuple[str, Task | None, Any, tuple[DirectiveEvent, ...]]:
         """RSeekPlan from a found first action with RepairTasksIfNeeded (lines 12-33).
 
         Restarts with the same state whenever a repair changed the task list, seeking the
         first action of the new one (``found`` None), up to ``max_repairs`` times.
+
+        ``record=False`` is for a caller that keeps no event (:meth:`decide_action`): the
+        decision is the same, but no event is built, no violation phrase written, and the
+        repairs are told that nobody reads their notes (``Discrepancy.recorded``). Of the
+        events, only an abandonment that stops the agent comes back, since its ``stop`` is
+        all such a caller reads.
         """
-        events: list[DirectiveEvent] = []
+        met: list[_Met] = []
         heeds = self.policy.heeds_directives
         for _ in range(self.max_repairs + 1):
             if found is None:
                 if self._cells is None:
-                    return IDLE, None, None, tuple(events)
+                    return IDLE, None, None, _events(met, record)
                 sought = self._r_seek_plan(state)
                 if sought is None:
                     self._cells = None
-                    return FAILED, None, None, tuple(events)
+                    return FAILED, None, None, _events(met, record)
                 if sought[0] is None:
                     self._cells = None
-                    return IDLE, None, None, tuple(events)
+                    return IDLE, None, None, _events(met, record)
                 if self.lookahead == 1 and self._meets_no_directive(state, sought[1]):
                     # The repaired list's first action goes ahead: nothing left to answer.
                     self._cells = sought[2]
-                    return ACTED, sought[0], sought[3], tuple(events)
+                    return ACTED, sought[0], sought[3], _events(met, record)
                 found = FirstAction(*sought)
             if not heeds:
-                self._record_ignored(state, found, events)
+                self._record_ignored(state, found, met)
             elif self.domain.directives:
-                outcome = self._repair_tasks_if_needed(state, found, events)
+                outcome = self._repair_tasks_if_needed(state, found, met, record)
                 if outcome == ABANDONED:
                     self._cells = None
-                    return ABANDONED, None, found.node, tuple(events)
+                    return ABANDONED, None, found.node, _events(met, record)
                 if isinstance(outcome, list):
                     self._cells = to_cells(outcome)
                     found = None
                     continue
             self._cells = found.rest
-            return ACTED, found.action, found.node, tuple(events)
+            return ACTED, found.action, found.node, _events(met, record)
         raise RepairLoopError(
             f"agent {self.name}: the repairs changed the task list {self.max_repairs} times in "
             f"one decision without settling; last events: "
-            + "; ".join(e.sentence(self.name, self.domain.format_task) for e in events[-3:])
+            + "; ".join(_event(*m).sentence(self.name, self.domain.format_task)
+                        for m in met[-3:])
         )
 
     def _r_seek_plan(self, state: Any) -> Any:
@@ -265,7 +273,37 @@ class Agent:
                 return False
         return True
 
-    def _check_declared(self, tasks: list[Task], discrepancy: Discrepancy) -> None:
+    def _response(self, discrepancy: Discrepancy, state: Any, tasks: list[Task]) -> Response:
+        """The policy's answer to ``discrepancy`` for ``tasks``, checked once.
+
+        What the policy returned is normalised (:func:`~rhtn.rebel.repairs.as_response`)
+        and each task of a repair checked in one pass: that it is a task, then that the
+        domain declares it (:meth:`_check_declared`). The policy's name is formatted only
+        into an error message.
+        """
+        value = self.policy.respond(self.domain, discrepancy, state, tasks)
+        if isinstance(value, Abandon):
+            return value
+        if not isinstance(value, Repair):
+            value = as_response(value, self._policy_named)
+            if isinstance(value, Abandon):
+                return value
+        declares = self.domain.declares
+        undeclared = False
+        for task in value.tasks:
+            if not is_task(task):  # as_response's error for it, before any undeclared one
+                check_task(task, f"the task list returned by {self._policy_named()}")
+            if not declares(task[0]):
+                undeclared = True
+        if undeclared:
+            self._check_declared(value.tasks, discrepancy)
+        return value
+
+    def _policy_named(self) -> str:
+        """The policy as error messages name it: ``"the policy Adaptive()"``."""
+        return f"the policy {self.policy!r}"
+
+    def _check_declared(self, tasks: Sequence[Task], discrepancy: Discrepancy) -> None:
         """Refuse a repaired task list naming a task the domain does not declare.
 
         The planner would find it later and could only blame "the initial task list".
@@ -286,7 +324,7 @@ class Agent:
         return decision.sentence(self.domain.format_task)
 
     def _repair_tasks_if_needed(
-        self, state: Any, found: FirstAction, events: list[DirectiveEvent]
+        self, state: Any, found: FirstAction, met: list[_Met], record: bool = True
     ) -> list[Task] | str | None:
         """RepairTasksIfNeeded (lines 25-33) on ``a0``: the new task list, or what else.
 
@@ -294,46 +332,38 @@ class Agent:
         policy abandoned, or None when ``a0`` goes ahead. A repair that keeps the task
         list answers only its own D-discrepancy: the checks go on with the next one, so
         an immediate repair that keeps the list still leaves the projected check to run.
+        Each D-discrepancy met is added to ``met`` with its answer (see :func:`_event`).
         """
         action = found.action
         assert action is not None  # decide() returns IDLE before checking when there is none
         tasks: list[Task] | None = None  # built at the first D-discrepancy: most have none
         answered: set[tuple[str, str, int]] = set()
         while True:
-            discrepancy = self._discrepancy(state, found, events, answered)
+            discrepancy = self._discrepancy(state, found, met, answered, record)
             if discrepancy is None:
                 return None
             if tasks is None:
                 tasks = [action, *from_cells(found.rest)]
-            response = as_response(
-                self.policy.respond(self.domain, discrepancy, state, tasks),
-                f"the policy {self.policy!r}",
-            )
+            response = self._response(discrepancy, state, tasks)
             if isinstance(response, Abandon):
-                events.append(_event(discrepancy, ABANDONED, note=response.note,
-                                     alternatives=response.alternatives,
-                                     stop=response.stop))
+                met.append((discrepancy, ABANDONED, response))
                 return ABANDONED
             new_tasks = list(response.tasks)
-            self._check_declared(new_tasks, discrepancy)
-            note = response.note
             if new_tasks != tasks:
-                events.append(_event(
-                    discrepancy, REPAIRED, replacement=response.replacement,
-                    alternatives=response.alternatives, note=note, tasks=tuple(new_tasks)))
+                met.append((discrepancy, REPAIRED, response))
                 return new_tasks
-            event = _event(discrepancy, UNCHANGED, note=note)
-            events.append(event)
-            if self.strict and event.kept_violation:
-                raise KeptViolationError(
-                    f"agent {self.name}: {KEPT_VIOLATION} "
-                    f"({event.sentence(self.name, self.domain.format_task)}); "
-                    f"strict=True refuses to let it through"
-                )
+            met.append((discrepancy, UNCHANGED, response))
+            if self.strict:
+                event = _event(discrepancy, UNCHANGED, response)
+                if event.kept_violation:
+                    raise KeptViolationError(
+                        f"agent {self.name}: {KEPT_VIOLATION} "
+                        f"({event.sentence(self.name, self.domain.format_task)}); "
+                        f"strict=True refuses to let it through"
+                    )
             answered.add(_key(discrepancy))
 
-    def _record_ignored(self, state: Any, found: FirstAction,
-                        events: list[DirectiveEvent]) -> None:
+    def _record_ignored(self, state: Any, found: FirstAction, met: list[_Met]) -> None:
         """Record every D-discrepancy a policy that heeds no directive walks into.
 
         The same checks as RepairTasksIfNeeded's (lines 26-31), on s and on a0(s), but
@@ -341,35 +371,52 @@ class Agent:
         """
         ignored_by = type(self.policy).__name__
         for discrepancy in self._violations(state, found, 1, frozenset()):
-            events.append(_event(discrepancy, IGNORED, note=ignored_by))
+            met.append((discrepancy, IGNORED, ignored_by))
 
     def _discrepancy(
-        self, state: Any, found: FirstAction, events: list[DirectiveEvent],
-        answered: set[tuple[str, str, int]],
+        self, state: Any, found: FirstAction, met: list[_Met],
+        answered: set[tuple[str, str, int]], record: bool = True,
     ) -> Discrepancy | None:
         """RepairTasksIfNeeded's checks (lines 26-31): the first D-discrepancy to answer.
 
         D-discrepancies in ``answered`` (already answered, or overridden, in this trip)
         are passed over; an overridden one is recorded once and added to ``answered``.
+        ``record`` becomes the discrepancy's ``recorded``.
         """
-        for discrepancy in self._violations(state, found, self.lookahead, answered):
+        if self.lookahead == 1 and not self._overrides:
+            # The paper's agent with nothing overridden: the checks of _violations at
+            # depth 1, in the same order, without its generator.
+            name, action = self.name, found.action
+            assert action is not None  # decide() returns IDLE before checking when there is none
+            directives = self.domain.directives
+            for kind, checked in ((IMMEDIATE, state), (PROJECTED, found.projected)):
+                for directive in directives:
+                    if (kind, directive.name, 1) in answered:
+                        continue
+                    witness = directive.predicate(checked, name)
+                    if witness:
+                        return Discrepancy(kind, directive, witness, name, action,
+                                           pending=self._cells, lookahead=1, recorded=record)
+            return None
+        for discrepancy in self._violations(state, found, self.lookahead, answered, record):
             by = self._overridden_by(discrepancy.directive.name, found.node)
             if by is None:
                 return discrepancy
-            events.append(_event(discrepancy, OVERRIDDEN, overridden_by=by))
+            met.append((discrepancy, OVERRIDDEN, by))
             answered.add(_key(discrepancy))
         return None
 
     def _violations(
         self, state: Any, found: FirstAction, lookahead: int,
-        skip: Collection[tuple[str, str, int]],
+        skip: Collection[tuple[str, str, int]], recorded: bool = True,
     ) -> Iterator[Discrepancy]:
         """Every D-discrepancy of ``a0``, in the order RepairTasksIfNeeded checks them.
 
         Each directive on s (immediate), then on a0(s) (projected), then, ``lookahead``
         actions ahead, on pi_k(s) for k = 2..lookahead, decomposing ahead and executing
         nothing (paper Table 1, row 2). Lazy: the look-ahead decomposes only as far as the
-        caller reads. Keys in ``skip`` (:func:`_key`) are not checked.
+        caller reads. Keys in ``skip`` (:func:`_key`) are not checked. ``recorded`` is
+        each discrepancy's (:class:`~rhtn.rebel.directives.Discrepancy`).
         """
         action = found.action
         assert action is not None  # decide() returns IDLE before checking when there is none
@@ -381,7 +428,8 @@ class Agent:
                 witness = directive.predicate(checked, self.name)
                 if witness:
                     yield Discrepancy(kind, directive, witness, self.name, action,
-                                      pending=self._cells, lookahead=self.lookahead)
+                                      pending=self._cells, lookahead=self.lookahead,
+                                      recorded=recorded)
         projected, cells = found.projected, found.rest
         for depth in range(2, lookahead + 1):
             if cells is None:
@@ -398,7 +446,7 @@ class Agent:
                 if witness:
                     yield Discrepancy(PROJECTED, directive, witness, self.name, action, depth,
                                       ahead.action, pending=self._cells,
-                                      lookahead=self.lookahead)
+                                      lookahead=self.lookahead, recorded=recorded)
             projected, cells = ahead.projected, ahead.rest
 
     def _overridden_by(self, directive: str, node: Any) -> str | None:
@@ -415,6 +463,11 @@ class Agent:
             if task is None or task in current or any(task == t for t, _ in chain):
                 return by
         return None
+
+
+_Met = tuple[Discrepancy, str, Any]
+"""A D-discrepancy met in a decision, the agent's response and what answered it, from
+which :func:`_event` builds its event only when somebody keeps it."""
 
 
 def _key(discrepancy: Discrepancy) -> tuple[str, str, int]:
@@ -434,7 +487,26 @@ def _chain(node: Any) -> tuple[tuple[Task, str | None], ...]:
     return tuple(chain)
 
 
-def _event(discrepancy: Discrepancy, response: str, **details: Any) -> DirectiveEvent:
+def _event(discrepancy: Discrepancy, response: str, answer: Any) -> DirectiveEvent:
+    """The event of a D-discrepancy met, with its violation's phrase.
+
+    ``answer`` is the policy's :class:`~rhtn.rebel.repairs.Repair` (repaired,
+    unchanged) or :class:`~rhtn.rebel.repairs.Abandon` (abandoned), who overrode the
+    directive (overridden), or the name of the policy that ignored it (ignored).
+    """
+    details: dict[str, Any]
+    if response == REPAIRED:
+        details = {"replacement": answer.replacement, "alternatives": answer.alternatives,
+                   "note": answer.note, "tasks": tuple(answer.tasks)}
+    elif response == ABANDONED:
+        details = {"note": answer.note, "alternatives": answer.alternatives,
+                   "stop": answer.stop}
+    elif response == UNCHANGED:
+        details = {"note": answer.note}
+    elif response == OVERRIDDEN:
+        details = {"overridden_by": answer}
+    else:
+        details = {"note": answer}
     return DirectiveEvent(
         kind=discrepancy.kind,
         directive=discrepancy.directive.name,
@@ -446,3 +518,18 @@ def _event(discrepancy: Discrepancy, response: str, **details: Any) -> Directive
         trigger=discrepancy.trigger,
         **details,
     )
+
+
+def _events(met: list[_Met], record: bool) -> tuple[DirectiveEvent, ...]:
+    """The events of the D-discrepancies ``met``, when the caller keeps them (``record``).
+
+    Otherwise only a last abandonment that stops the agent (boxed in) is built, as the
+    one event: its ``stop`` is all :meth:`Agent.decide_action` reads.
+    """
+    if record:
+        return tuple([_event(*m) for m in met])
+    if met:
+        discrepancy, response, answer = met[-1]
+        if response == ABANDONED and answer.stop:
+            return (_event(discrepancy, response, answer),)
+    return ()

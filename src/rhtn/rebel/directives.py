@@ -36,6 +36,11 @@ class Discrepancy:
     list of cells, :func:`rhtn.htn.planner.to_cells`) and ``lookahead`` the agent's
     lookahead, so that a plan-based repair (:mod:`rhtn.rebel.plan_repair`) can backtrack
     into the decomposition itself rather than patch the decomposed list.
+
+    ``recorded`` is False when nobody keeps what the agent makes of this D-discrepancy
+    (:meth:`rhtn.rebel.Agent.decide_action`, a sweep's episodes: no event, no sentence): a
+    repair may then leave the ``note`` of its answer empty instead of writing it. What
+    it answers must not depend on it; a repair that ignores it is always right.
     """
 
     kind: str
@@ -47,6 +52,7 @@ class Discrepancy:
     trigger: Task | None = None
     pending: Any = field(default=None, compare=False, repr=False)
     lookahead: int = 1
+    recorded: bool = field(default=True, compare=False, repr=False)
 
     @property
     def projected(self) -> bool:

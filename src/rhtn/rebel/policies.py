@@ -65,7 +65,11 @@ class Nonadaptive(Policy):
         self, domain: Domain, discrepancy: Discrepancy, state: Any, tasks: list[Task]
     ) -> Response:
         """Abandon the task list."""
-        return Abandon("it abandons its task and awaits a new one")
+        return _AWAITS_A_NEW_TASK
+
+
+_AWAITS_A_NEW_TASK = Abandon("it abandons its task and awaits a new one")
+"""Nonadaptive's answer, always the same (an Abandon is a value: one serves every call)."""
 
 
 class Adaptive(Policy):
@@ -104,7 +108,8 @@ class Adaptive(Policy):
         else:
             fn, where = domain.repair_effect_fn, "repair_effect"
         assert fn is not None  # check() ran when the agent was made
-        return as_response(fn(discrepancy, state, tasks), f"{domain.name}.{where}")
+        # The repair's name is written only into an error message: formatted only then.
+        return as_response(fn(discrepancy, state, tasks), lambda: f"{domain.name}.{where}")
 
 
 PAPER_POLICIES: tuple[type[Policy], ...] = (Compliant, Nonadaptive, Adaptive)

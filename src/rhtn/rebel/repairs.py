@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from rhtn.errors import DomainError
-from rhtn.htn.tasks import Task, check_task
+from rhtn.htn.tasks import Task, check_task, is_task
 
 
 @dataclass(frozen=True, slots=True)
@@ -27,9 +27,12 @@ class Repair:
     note: str = ""
 
     def __post_init__(self) -> None:
-        # Accept any sequence from user code, store a tuple so the value stays immutable.
-        object.__setattr__(self, "tasks", tuple(self.tasks))
-        object.__setattr__(self, "alternatives", tuple(self.alternatives))
+        # Accept any sequence from user code, store a tuple so the value stays immutable
+        # (a tuple given is kept as it is: tuple() would return it unchanged anyway).
+        if type(self.tasks) is not tuple:
+            object.__setattr__(self, "tasks", tuple(self.tasks))
+        if type(self.alternatives) is not tuple:
+            object.__setattr__(self, "alternatives", tuple(self.alternatives))
 
 
 @dataclass(frozen=True, slots=True)
@@ -49,22 +52,37 @@ class Abandon:
 Response = Repair | Abandon
 
 
-def as_response(value: object, where: str) -> Response:
-    """Normalise what a repair procedure returned: a task list, a Repair, an Abandon or None."""
+def as_response(value: object, where: str | Callable[[], str]) -> Response:
+    """Normalise what a repair procedure returned: a task list, a Repair, an Abandon or None.
+
+    ``where`` names the procedure in the error message for a value that is none of these
+    (``"oreschu.repair_effect"``), or is a function giving that name: it is then called
+    only when there is an error to write, since a repair answers many D-discrepancies and
+    its name is read only when one goes wrong.
+    """
     if value is None or value is False:
         return Abandon()
-    if isinstance(value, Repair | Abandon):
-        if isinstance(value, Repair):
-            for task in value.tasks:
-                check_task(task, f"the task list returned by {where}")
+    if isinstance(value, Repair):
+        for task in value.tasks:
+            if not is_task(task):
+                check_task(task, f"the task list returned by {_named(where)}")
+        return value
+    if isinstance(value, Abandon):
         return value
     if isinstance(value, list | tuple):
-        tasks = tuple(check_task(t, f"the task list returned by {where}") for t in value)
-        return Repair(tasks)
+        for task in value:
+            if not is_task(task):
+                check_task(task, f"the task list returned by {_named(where)}")
+        return Repair(tuple(value))
     raise DomainError(
-        f"{where} returned {value!r}; a repair returns a list of tasks, a Repair, an Abandon, "
-        f"or None when there is no alternative"
+        f"{_named(where)} returned {value!r}; a repair returns a list of tasks, a Repair, an "
+        f"Abandon, or None when there is no alternative"
     )
+
+
+def _named(where: str | Callable[[], str]) -> str:
+    """The name ``where`` stands for (see :func:`as_response`)."""
+    return where if isinstance(where, str) else where()
 
 
 def replace_first(tasks: Sequence[Task], action: Task) -> tuple[Task, ...]:

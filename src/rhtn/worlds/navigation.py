@@ -216,13 +216,19 @@ def step_options(
     any landing breaks it.
     """
     options = []
-    directives = domain.directives
+    actions, directives = domain.actions, domain.directives
     for step in steps:
         task = (step, agent)
-        after = domain.apply(state, task)
+        move = actions.get(step)
+        # domain.apply's projection, called directly (a missing move: apply's error).
+        after = move(state, agent) if move is not None else domain.apply(state, task)
         if after is None:
             continue
-        options.append((task, after, tuple(d for d in directives if d.predicate(after, agent))))
+        breaks: tuple[Directive, ...] = ()  # most moves break nothing: no tuple to build
+        for directive in directives:
+            if directive.predicate(after, agent):
+                breaks += (directive,)
+        options.append((task, after, breaks))
     return options
 
 
@@ -369,8 +375,20 @@ def repair_options(
     ``repair_stay`` (it breaks what the current state breaks); without the move back
     onto the cell the agent has just left under ``repair_no_reversal``.
     """
-    steps = tie_order(readings.repair_ties, memory.tie_draw(agent))
-    options = step_options(domain, state, agent, steps)
+    ties = tie_order(readings.repair_ties, memory.tie_draw(agent))
+    return _options_in(ties, domain, state, agent, readings, memory)
+
+
+def _options_in(
+    ties: Sequence[str],
+    domain: Domain,
+    state: GridState,
+    agent: int,
+    readings: NavigationReadings,
+    memory: ReadingMemory,
+) -> list[tuple[Task, GridState, tuple[Directive, ...]]]:
+    """:func:`repair_options` for the tie order ``ties`` already drawn."""
+    options = step_options(domain, state, agent, ties)
     if readings.repair_no_reversal:
         back = memory.last_cell(agent)
         options = [o for o in options if o[1].cells[agent] != back]
@@ -405,36 +423,58 @@ def steer_around(
     closest; when none is clear all the way, the agent goes ahead with the one that stays
     clear longest, and its decision says so. When no move is clean and some directive is
     soft, :func:`resolve_conflict` picks the least-violating move.
+
+    The note is left empty when nobody reads it (``discrepancy.recorded`` False); the
+    choice is the same.
     """
     agent = discrepancy.agent
     goal = state.goals[agent]
     if goal is None:
         return Abandon("it has no goal to steer towards")
-    target = state.board.goal_cells[goal]
+    board = state.board
+    target = board.goal_cells[goal]
     readings = readings or _DEFAULT_READINGS
     memory = memory or _NO_MEMORY
-    options = repair_options(domain, state, agent, readings, memory)
-    distance = distance_to(readings, state.board, target)
+    ties = tie_order(readings.repair_ties, memory.tie_draw(agent))
+    options = _options_in(ties, domain, state, agent, readings, memory)
+    # The Manhattan distance (the default reading) is computed inline below.
+    path = distance_to(readings, board, target) if readings.repair_distance == PATH else None
     rest = list(tasks[1:]) or [("reach", agent, goal)]
-    clean = [(task, after) for task, after, breaks in options if not breaks]
-    if not clean:
+    tx, ty = target
+    scored: list[tuple[Task, int]] = []
+    clean: list[GridState] = []
+    for task, after, breaks in options:
+        if breaks:
+            continue
+        cell = after.cells[agent]
+        if path is None:
+            dx, dy = cell[0] - tx, cell[1] - ty
+            scored.append((task, (dx if dx >= 0 else -dx) + (dy if dy >= 0 else -dy)))
+        else:
+            scored.append((task, path(cell)))
+        clean.append(after)
+    if not scored:
+        distance = path or distance_to(readings, board, target)
         return resolve_conflict(
             domain, options, lambda after: distance(after.cells[agent]), tasks, rest
         )
-    scored = [(task, distance(after.cells[agent])) for task, after in clean]
-    ties = tie_order(readings.repair_ties, memory.tie_draw(agent))
+    noted = discrepancy.recorded
     if lookahead <= 1:
-        best, steps = min(scored, key=_distance)  # min keeps the first of equal distances
-        note = _why(best, steps, scored, goal, ties)
+        k = 0
+        for i in range(1, len(scored)):
+            if scored[i][1] < scored[k][1]:  # strictly: the first of equal distances wins
+                k = i
+        best, steps = scored[k]
+        note = _why(best, steps, scored, goal, ties) if noted else ""
     else:
         order, draw = readings.step_order, memory.order_draw(agent)
         depths = [
             clear_depth(domain, after, agent, target, lookahead, order, draw)
-            for _, after in clean
+            for after in clean
         ]
         k = min(range(len(scored)), key=lambda i: (-depths[i], scored[i][1]))
         best, steps = scored[k]
-        note = _why_ahead(best, steps, depths[k], lookahead, goal)
+        note = _why_ahead(best, steps, depths[k], lookahead, goal) if noted else ""
     return replace_step(tasks, best, rest, tuple(scored), note)
 
 
