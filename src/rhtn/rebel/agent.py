@@ -16,7 +16,7 @@ from typing import Any
 
 from rhtn.errors import ConfigError, DomainError, KeptViolationError, RepairLoopError
 from rhtn.htn.domain import Domain
-from rhtn.htn.planner import FirstAction, first_action, from_cells, seek_first_action, to_cells
+from rhtn.htn.planner import first_action, from_cells, seek_first_action, to_cells
 from rhtn.htn.tasks import Task, check_task, is_task
 from rhtn.limits import DEFAULT_DECISION_EXPANSIONS, check_max_expansions
 from rhtn.rebel.decision import (
@@ -192,21 +192,22 @@ class Agent:
         if directives:
             heeds = self.policy.heeds_directives
             if heeds and self.lookahead != 1:
-                return self._checked(state, FirstAction(*found), record=ignored)
+                return self._checked(state, found, record=ignored)
             if heeds or ignored:
                 name = self.name
                 projected = found[1]
                 for directive in directives:
                     if directive.predicate(state, name) or directive.predicate(projected, name):
-                        return self._checked(state, FirstAction(*found), record=ignored)
+                        return self._checked(state, found, record=ignored)
         self._cells = found[2]
         return ACTED, action, found[3], ()
 
     def _checked(
-        self, state: Any, found: FirstAction | None, *, record: bool = True
+        self, state: Any, found: Found | None, *, record: bool = True
     ) -> tuple[str, Task | None, Any, tuple[DirectiveEvent, ...]]:
         """RSeekPlan from a found first action with RepairTasksIfNeeded (lines 12-33).
 
+        ``found`` is :func:`~rhtn.htn.planner.first_action`'s tuple (:data:`Found`).
         Restarts with the same state whenever a repair changed the task list, seeking the
         first action of the new one (``found`` None), up to ``max_repairs`` times.
 
@@ -233,20 +234,20 @@ class Agent:
                     # The repaired list's first action goes ahead: nothing left to answer.
                     self._cells = sought[2]
                     return ACTED, sought[0], sought[3], _events(met, record)
-                found = FirstAction(*sought)
+                found = sought
             if not heeds:
                 self._record_ignored(state, found, met)
             elif self.domain.directives:
                 outcome = self._repair_tasks_if_needed(state, found, met, record)
                 if outcome == ABANDONED:
                     self._cells = None
-                    return ABANDONED, None, found.node, _events(met, record)
+                    return ABANDONED, None, found[3], _events(met, record)
                 if isinstance(outcome, list):
                     self._cells = to_cells(outcome)
                     found = None
                     continue
-            self._cells = found.rest
-            return ACTED, found.action, found.node, _events(met, record)
+            self._cells = found[2]
+            return ACTED, found[0], found[3], _events(met, record)
         raise RepairLoopError(
             f"agent {self.name}: the repairs changed the task list {self.max_repairs} times in "
             f"one decision without settling; last events: "
@@ -324,7 +325,7 @@ class Agent:
         return decision.sentence(self.domain.format_task)
 
     def _repair_tasks_if_needed(
-        self, state: Any, found: FirstAction, met: list[_Met], record: bool = True
+        self, state: Any, found: Found, met: list[_Met], record: bool = True
     ) -> list[Task] | str | None:
         """RepairTasksIfNeeded (lines 25-33) on ``a0``: the new task list, or what else.
 
@@ -334,7 +335,7 @@ class Agent:
         an immediate repair that keeps the list still leaves the projected check to run.
         Each D-discrepancy met is added to ``met`` with its answer (see :func:`_event`).
         """
-        action = found.action
+        action = found[0]
         assert action is not None  # decide() returns IDLE before checking when there is none
         tasks: list[Task] | None = None  # built at the first D-discrepancy: most have none
         answered: set[tuple[str, str, int]] = set()
@@ -343,7 +344,7 @@ class Agent:
             if discrepancy is None:
                 return None
             if tasks is None:
-                tasks = [action, *from_cells(found.rest)]
+                tasks = [action, *from_cells(found[2])]
             response = self._response(discrepancy, state, tasks)
             if isinstance(response, Abandon):
                 met.append((discrepancy, ABANDONED, response))
@@ -363,7 +364,7 @@ class Agent:
                     )
             answered.add(_key(discrepancy))
 
-    def _record_ignored(self, state: Any, found: FirstAction, met: list[_Met]) -> None:
+    def _record_ignored(self, state: Any, found: Found, met: list[_Met]) -> None:
         """Record every D-discrepancy a policy that heeds no directive walks into.
 
         The same checks as RepairTasksIfNeeded's (lines 26-31), on s and on a0(s), but
@@ -374,7 +375,7 @@ class Agent:
             met.append((discrepancy, IGNORED, ignored_by))
 
     def _discrepancy(
-        self, state: Any, found: FirstAction, met: list[_Met],
+        self, state: Any, found: Found, met: list[_Met],
         answered: set[tuple[str, str, int]], record: bool = True,
     ) -> Discrepancy | None:
         """RepairTasksIfNeeded's checks (lines 26-31): the first D-discrepancy to answer.
@@ -386,10 +387,10 @@ class Agent:
         if self.lookahead == 1 and not self._overrides:
             # The paper's agent with nothing overridden: the checks of _violations at
             # depth 1, in the same order, without its generator.
-            name, action = self.name, found.action
+            name, action = self.name, found[0]
             assert action is not None  # decide() returns IDLE before checking when there is none
             directives = self.domain.directives
-            for kind, checked in ((IMMEDIATE, state), (PROJECTED, found.projected)):
+            for kind, checked in ((IMMEDIATE, state), (PROJECTED, found[1])):
                 for directive in directives:
                     if (kind, directive.name, 1) in answered:
                         continue
@@ -399,7 +400,7 @@ class Agent:
                                            pending=self._cells, lookahead=1, recorded=record)
             return None
         for discrepancy in self._violations(state, found, self.lookahead, answered, record):
-            by = self._overridden_by(discrepancy.directive.name, found.node)
+            by = self._overridden_by(discrepancy.directive.name, found[3])
             if by is None:
                 return discrepancy
             met.append((discrepancy, OVERRIDDEN, by))
@@ -407,7 +408,7 @@ class Agent:
         return None
 
     def _violations(
-        self, state: Any, found: FirstAction, lookahead: int,
+        self, state: Any, found: Found, lookahead: int,
         skip: Collection[tuple[str, str, int]], recorded: bool = True,
     ) -> Iterator[Discrepancy]:
         """Every D-discrepancy of ``a0``, in the order RepairTasksIfNeeded checks them.
@@ -418,10 +419,10 @@ class Agent:
         caller reads. Keys in ``skip`` (:func:`_key`) are not checked. ``recorded`` is
         each discrepancy's (:class:`~rhtn.rebel.directives.Discrepancy`).
         """
-        action = found.action
+        action = found[0]
         assert action is not None  # decide() returns IDLE before checking when there is none
         directives = self.domain.directives
-        for kind, checked in ((IMMEDIATE, state), (PROJECTED, found.projected)):
+        for kind, checked in ((IMMEDIATE, state), (PROJECTED, found[1])):
             for directive in directives:
                 if (kind, directive.name, 1) in skip:
                     continue
@@ -430,7 +431,7 @@ class Agent:
                     yield Discrepancy(kind, directive, witness, self.name, action,
                                       pending=self._cells, lookahead=self.lookahead,
                                       recorded=recorded)
-        projected, cells = found.projected, found.rest
+        projected, cells = found[1], found[2]
         for depth in range(2, lookahead + 1):
             if cells is None:
                 return
@@ -464,6 +465,11 @@ class Agent:
                 return by
         return None
 
+
+Found = tuple[Any, ...]
+"""What :func:`~rhtn.htn.planner.first_action` found: ``(action, projected, rest, node,
+expansions)``, the fields of :class:`~rhtn.htn.planner.FirstAction` without building one
+(the repair path reads it by position)."""
 
 _Met = tuple[Discrepancy, str, Any]
 """A D-discrepancy met in a decision, the agent's response and what answered it, from
