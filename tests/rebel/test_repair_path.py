@@ -263,3 +263,15 @@ def test_quick_and_recorded_episodes_measure_the_same_with_soft_directives():
         met += sum(bool(d.events) for d in recorded.pop("decisions"))
         assert quick == recorded
     assert met
+
+
+def test_an_override_lets_the_step_through_either_way():
+    kept, state = _agent(SPLIT)
+    fast, _ = _agent(SPLIT)
+    for agent in (kept, fast):
+        agent.override("red_zone", by="the operator")
+    decision = kept.decide(state)
+    assert decision.action == ("down", 0) and decision.overridden
+    assert kept.explain(decision).endswith("red_zone was overridden by the operator")
+    assert fast.decide_action(state) == (ACTED, ("down", 0), False)
+    assert fast.tasks == kept.tasks
