@@ -236,6 +236,10 @@ def first_action(domain: Domain, state: Any, cells: Any, serial: int, limit: int
     start = cells
     actions = domain.actions
     methods = domain.methods
+    state_type = type(state)
+    # A result of the state's own type is a new state at once, unless None, False or True
+    # could be one (a state that is a bool or None): then every result takes the full test.
+    same_type = None if state_type is bool or state is None else state_type
     expansions = 0
     while cells is not None:
         task, parent, rest = cells
@@ -250,21 +254,23 @@ def first_action(domain: Domain, state: Any, cells: Any, serial: int, limit: int
             except TypeError:
                 _check_arity(domain, "action", name, fn, state, task, parent)
                 raise
-            if new_state is None or new_state is False or new_state is True or (
-                type(new_state) is not type(state) and not isinstance(new_state, type(state))
+            if type(new_state) is same_type or not (
+                new_state is None or new_state is False or new_state is True
+                or not isinstance(new_state, state_type)
             ):
-                break  # not applicable (backtrack), or a bad result the search reports
-            return task, new_state, rest, (task, None, parent, serial, None), expansions
+                return task, new_state, rest, (task, None, parent, serial, None), expansions
+            break  # not applicable (backtrack), or a bad result the search reports
         task_methods = methods.get(name)
         if task_methods is None:
             raise _undeclared(domain, task, parent)
         args = task[1:]
+        two = len(args) == 2  # reach(agent, goal): called without the star-call
         for method in task_methods:
             expansions += 1
             if expansions > limit:
                 break
             try:
-                subtasks = method.fn(state, *args)
+                subtasks = method.fn(state, args[0], args[1]) if two else method.fn(state, *args)
             except TypeError:
                 _check_arity(domain, f"method {method.name!r} of", name, method.fn, state,
                              task, parent)
@@ -276,6 +282,14 @@ def first_action(domain: Domain, state: Any, cells: Any, serial: int, limit: int
                 break
             node = (task, method.name, parent if parent is None or parent[3] == serial else None,
                     serial, None)
+            if len(subtasks) == 2:  # a step and the rest of the way: most decompositions
+                first, second = subtasks
+                if type(first) is not tuple or not first or type(first[0]) is not str:
+                    check_task(first, f"the result of method {method.name!r} for {task!r}")
+                if type(second) is not tuple or not second or type(second[0]) is not str:
+                    check_task(second, f"the result of method {method.name!r} for {task!r}")
+                cells = (first, node, (second, node, rest))
+                break
             cells = rest
             for sub in reversed(subtasks):
                 if type(sub) is not tuple or not sub or type(sub[0]) is not str:

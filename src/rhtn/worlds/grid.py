@@ -388,6 +388,9 @@ def replaced(cells: Sequence[Cell], index: int, cell: Cell) -> Sequence[Cell]:
     return Patched(tuple(cells), {index: cell})
 
 
+_new_state = object.__new__
+
+
 class GridState:
     """The planning state of one decision: agents' cells and goals, and the board by reference.
 
@@ -418,7 +421,13 @@ class GridState:
         if type(cells) is tuple and len(cells) <= SHARE_ABOVE:  # the common case, inline
             copy = list(cells)
             copy[agent] = cell
-            return GridState(self.board, tuple(copy), self.goals)
+            # Filled without calling __init__: every decision projects a move and every
+            # move executes one, and the call is an eighth of the cost.
+            state = _new_state(GridState)
+            state.board = self.board
+            state.cells = tuple(copy)
+            state.goals = self.goals
+            return state
         return GridState(self.board, replaced(cells, agent, cell), self.goals)
 
     def goal_cell(self, agent: int) -> Cell | None:
