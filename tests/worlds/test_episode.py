@@ -207,3 +207,19 @@ def test_the_trace_names_the_agents_options_beyond_the_paper():
     assert head["agent"] == "adaptive-wait"
     assert head["agent_options"] == {"lookahead": 2, "patience": 5}
     assert "agent_options" not in run_episode("oreschu", "adaptive", record=True)["records"][0]
+
+
+@pytest.mark.parametrize("world", ["oreschu", "monster"])
+@pytest.mark.parametrize("agent", ["compliant", "nonadaptive", "adaptive", "adaptive-plan",
+                                   "adaptive-wait"])
+def test_the_quick_path_plays_every_tick_as_the_watched_one(world, agent):
+    # Without on_tick, records or a clock the episode plays in Episode's own quick loop;
+    # with on_tick, through the world's play_tick: the same ticks, the same states.
+    for seed in range(4):
+        seen = []
+        watched = Episode(world, agent, 0.4, seed)
+        watched_result = watched.run(lambda w: seen.append((w.tick, w.state.cells)))
+        quick = Episode(world, agent, 0.4, seed)
+        assert quick.run() == watched_result
+        assert (quick.world.tick, quick.world.state.cells) == seen[-1]
+        assert len(seen) == watched_result["ticks"] + 1

@@ -34,7 +34,7 @@ from rhtn.rebel.decision import ABANDONED, ACTED, Decision
 from rhtn.rebel.policies import PolicyLike
 from rhtn.rebel.trace import TraceWriter
 from rhtn.worlds.registry import gap_setting, make_config, world_named
-from rhtn.worlds.simulator import GridWorld
+from rhtn.worlds.simulator import ACTIVE, GridWorld
 from rhtn.worlds.streams import check_seed
 from rhtn.worlds.variants import DEFAULT_VARIANT, Chosen, choose
 
@@ -235,6 +235,9 @@ class _Play:
             outputs.emit(world.tick_record())
         if on_tick is not None:
             on_tick(world)
+        if not (outputs.reads_decisions or self.timed or on_tick is not None):
+            self._play_quickly()
+            return self._result()
         turn = (self._turn if outputs.reads_decisions
                 else self._timed_quick_turn if self.timed else self._quick_turn)
         while not world.done:
@@ -250,6 +253,39 @@ class _Play:
         decision = self._decide(i, self.world.tick + 1)
         self.outputs.decision(decision, self.domain.format_task)
         self._carry_out(i, decision.status, decision.action, _stops(decision))
+
+    def _play_quickly(self) -> None:
+        """Play the episode to its end when nothing reads a decision, a record or a tick.
+
+        The sweep's path: :meth:`GridWorld.play_tick <rhtn.worlds.GridWorld.play_tick>`'s
+        tick (every active agent in id order, on the state the ones before it left; the
+        tick ends early once the episode is over; then ``end_tick``) with
+        :meth:`_quick_turn` and :meth:`_carry_out` written out inside it. A sweep of the
+        paper's grid takes about 250,000 decisions, and those three calls per decision
+        cost about 3% of its CPU. The tests pin this path to the recorded one, episode by
+        episode.
+        """
+        world, agents, assigned = self.world, self.agents, self.assigned
+        status = world.status
+        while not world.done:
+            for i in range(len(status)):
+                if world.done:
+                    break
+                if status[i] != ACTIVE:
+                    continue
+                agent = agents[i]
+                decided, action, stop = agent.decide_action(world.state)
+                if decided == ACTED:
+                    world.act(i, action[0])  # type: ignore[index]
+                elif decided == ABANDONED:
+                    world.abandon(i, stopped=stop)
+                else:  # idle or failed: nothing left to pursue
+                    world.abandon(i)
+                goal = world.state.goals[i]
+                if goal != assigned[i]:
+                    assigned[i] = goal
+                    agent.assign(reach_tasks(i, goal))
+            world.end_tick()
 
     def _quick_turn(self, i: int) -> None:
         """Agent ``i``'s turn when nothing reads its decision: no Decision is built."""
