@@ -216,9 +216,9 @@ def test_the_quick_path_plays_every_tick_as_the_watched_one(world, agent):
     # Without on_tick, records or a clock the episode plays in Episode's own quick loop;
     # with on_tick, through the world's play_tick: the same ticks, the same states.
     for seed in range(4):
-        seen = []
+        seen: list = []
         watched = Episode(world, agent, 0.4, seed)
-        watched_result = watched.run(lambda w: seen.append((w.tick, w.state.cells)))
+        watched_result = watched.run(lambda w, seen=seen: seen.append((w.tick, w.state.cells)))
         quick = Episode(world, agent, 0.4, seed)
         assert quick.run() == watched_result
         assert (quick.world.tick, quick.world.state.cells) == seen[-1]
