@@ -275,3 +275,32 @@ def test_an_override_lets_the_step_through_either_way():
     assert kept.explain(decision).endswith("red_zone was overridden by the operator")
     assert fast.decide_action(state) == (ACTED, ("down", 0), False)
     assert fast.tasks == kept.tasks
+
+
+@pytest.mark.parametrize("cls", [Discrepancy, Repair])
+def test_the_hand_written_constructors_take_the_fields_in_order_with_their_defaults(cls):
+    import dataclasses
+    import inspect
+
+    parameters = list(inspect.signature(cls).parameters.values())
+    assert [(p.name, p.default) for p in parameters] == [
+        (f.name, inspect.Parameter.empty if f.default is dataclasses.MISSING else f.default)
+        for f in dataclasses.fields(cls)
+    ]
+
+
+def test_a_discrepancy_and_a_repair_stay_frozen_values():
+    import dataclasses
+
+    directive = rhtn.Directive("d", lambda s, a: True)
+    one = Discrepancy(PROJECTED, directive, 7, 2, ("up", 2), 3, ("left", 2), "cells", 4, False)
+    assert [getattr(one, f.name) for f in dataclasses.fields(one)] == [
+        PROJECTED, directive, 7, 2, ("up", 2), 3, ("left", 2), "cells", 4, False]
+    assert dataclasses.replace(one, witness=8).witness == 8
+    repair = Repair([("up", 2)], ("up", 2), [(("up", 2), 1)], "why")
+    assert (repair.tasks, repair.alternatives) == ((("up", 2),), ((("up", 2), 1),))
+    assert repair == Repair((("up", 2),), ("up", 2), ((("up", 2), 1),), "why")
+    assert hash(repair) == hash(dataclasses.replace(repair))
+    for value, name in ((one, "witness"), (repair, "note")):
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            setattr(value, name, None)

@@ -7,7 +7,7 @@ with it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 from rhtn.htn.directives import Directive
@@ -22,7 +22,7 @@ PROJECTED = "projected"
 """A D-discrepancy in the projected state: delta(a0(s)) is true."""
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, init=False)
 class Discrepancy:
     """A D-discrepancy found by RepairTasksIfNeeded before executing ``action``.
 
@@ -54,6 +54,33 @@ class Discrepancy:
     lookahead: int = 1
     recorded: bool = field(default=True, compare=False, repr=False)
 
+    def __init__(
+        self,
+        kind: str,
+        directive: Directive,
+        witness: Any,
+        agent: Any,
+        action: Task,
+        depth: int = 1,
+        trigger: Task | None = None,
+        pending: Any = None,
+        lookahead: int = 1,
+        recorded: bool = True,
+    ) -> None:
+        # The fields' own order and defaults. One is made for every D-discrepancy met:
+        # stored through the slots' descriptors, twice as fast as through
+        # object.__setattr__, which a frozen dataclass's generated __init__ uses.
+        _KIND(self, kind)
+        _DIRECTIVE(self, directive)
+        _WITNESS(self, witness)
+        _AGENT(self, agent)
+        _ACTION(self, action)
+        _DEPTH(self, depth)
+        _TRIGGER(self, trigger)
+        _PENDING(self, pending)
+        _LOOKAHEAD(self, lookahead)
+        _RECORDED(self, recorded)
+
     @property
     def projected(self) -> bool:
         """True for a projected D-discrepancy, False for an immediate one."""
@@ -62,3 +89,7 @@ class Discrepancy:
     def violation(self) -> str:
         """The phrase for this violation: ``"it would enter red zone 7"``."""
         return self.directive.violation(self.witness, self.projected)
+
+
+(_KIND, _DIRECTIVE, _WITNESS, _AGENT, _ACTION, _DEPTH, _TRIGGER, _PENDING, _LOOKAHEAD,
+ _RECORDED) = (getattr(Discrepancy, f.name).__set__ for f in fields(Discrepancy))

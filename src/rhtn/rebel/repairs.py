@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 from rhtn.errors import DomainError
 from rhtn.htn.tasks import Task, check_task, is_task
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, init=False)
 class Repair:
     """A repaired task list, with what the repair considered, for explanations.
 
@@ -26,13 +26,24 @@ class Repair:
     alternatives: tuple[Any, ...] = ()
     note: str = ""
 
-    def __post_init__(self) -> None:
-        # Accept any sequence from user code, store a tuple so the value stays immutable
-        # (a tuple given is kept as it is: tuple() would return it unchanged anyway).
-        if type(self.tasks) is not tuple:
-            object.__setattr__(self, "tasks", tuple(self.tasks))
-        if type(self.alternatives) is not tuple:
-            object.__setattr__(self, "alternatives", tuple(self.alternatives))
+    def __init__(
+        self,
+        tasks: Sequence[Task],
+        replacement: Task | None = None,
+        alternatives: Sequence[Any] = (),
+        note: str = "",
+    ) -> None:
+        # Any sequence from user code is stored as a tuple, so the value stays immutable.
+        # Stored through the slots' descriptors (a repair answers many D-discrepancies):
+        # twice as fast as the object.__setattr__ of a frozen dataclass's own __init__.
+        _TASKS(self, tasks if type(tasks) is tuple else tuple(tasks))
+        _REPLACEMENT(self, replacement)
+        _ALTERNATIVES(self, alternatives if type(alternatives) is tuple else tuple(alternatives))
+        _NOTE(self, note)
+
+
+_TASKS, _REPLACEMENT, _ALTERNATIVES, _NOTE = (getattr(Repair, f.name).__set__
+                                              for f in fields(Repair))
 
 
 @dataclass(frozen=True, slots=True)
