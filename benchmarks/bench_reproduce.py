@@ -5,6 +5,9 @@ episodes, base seed 0):
 
 - ``direct loop``: :func:`direct_loop.direct_episode`, the worlds' simulators driven by a
   plain loop with the agents' behaviour written out by hand: the floor;
+- ``engine's lower bound``: :func:`engine_bound.bound_episode`, the direct loop deciding
+  through the calls no R-HTN agent can skip (the world's methods, actions and directive
+  predicates): the least CPU any engine on the same domain could take;
 - ``run_episode loop``: :func:`rhtn.run_episode` in a plain loop, no store: the engine;
 - ``sweep serial`` / ``sweep 2 workers``: :func:`rhtn.lab.sweep.run_sweep` into a fresh
   results directory: the engine plus chunking, the process pool and SQLite.
@@ -41,6 +44,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from direct_loop import direct_episode
+from engine_bound import bound_episode
 from rhtn import run_episode
 from rhtn.cli import main as rhtn_main
 from rhtn.lab.grid import Grid, paper_grid
@@ -175,6 +179,7 @@ def main() -> None:
     n = len(grid)
     variants = {
         "direct loop (floor), serial": _loop(direct_episode, grid),
+        "engine's lower bound (the domain's calls), serial": _loop(bound_episode, grid),
         "run_episode loop, serial": _loop(run_episode, grid),
         "rhtn sweep, serial": _sweep(grid, "serial", 1),
         f"rhtn sweep, process pool, {args.workers} workers": _sweep(grid, "process", args.workers),
@@ -183,10 +188,13 @@ def main() -> None:
     for _ in range(args.repeat):
         for name, fn in variants.items():  # interleaved, so load changes hit all alike
             wall, cpu = _timed(fn)
-            if name not in best or wall < best[name][0]:
-                best[name] = (wall, cpu)
+            # The least wall and the least CPU, each over the runs: on a shared machine
+            # the run with the least wall time is not always the one with the least CPU.
+            if name in best:
+                wall, cpu = min(wall, best[name][0]), min(cpu, best[name][1])
+            best[name] = (wall, cpu)
     floor, floor_cpu = best["direct loop (floor), serial"]
-    print(f"{n} episodes; {os.cpu_count()} CPUs; best of {args.repeat}; load "
+    print(f"{n} episodes; {os.cpu_count()} CPUs; least wall and least CPU of {args.repeat}; load "
           f"{os.getloadavg()[0]:.2f}; Python "
           f"{sys.version.split()[0]}")  # fmt: skip
     print()

@@ -13,6 +13,10 @@ _PATH = Path(__file__).parents[2] / "benchmarks" / "direct_loop.py"
 _spec = importlib.util.spec_from_file_location("direct_loop", _PATH)
 direct_loop = importlib.util.module_from_spec(_spec)  # type: ignore[arg-type]
 _spec.loader.exec_module(direct_loop)  # type: ignore[union-attr]
+_bound_spec = importlib.util.spec_from_file_location("engine_bound", _PATH.with_name(
+    "engine_bound.py"))
+engine_bound = importlib.util.module_from_spec(_bound_spec)  # type: ignore[arg-type]
+_bound_spec.loader.exec_module(engine_bound)  # type: ignore[union-attr]
 
 PROBABILITIES = [round(0.05 * k, 2) for k in range(11)]
 
@@ -61,3 +65,13 @@ def test_the_direct_loop_refuses_a_reading_it_does_not_write_out():
 def test_the_direct_loop_refuses_an_unknown_agent():
     with pytest.raises(ValueError, match="unknown agent 'brave'"):
         direct_loop.direct_episode("oreschu", "brave")
+
+
+@pytest.mark.parametrize("world", ["oreschu", "monster"])
+@pytest.mark.parametrize("agent", ["compliant", "nonadaptive", "adaptive"])
+def test_the_engine_bound_plays_the_same_episodes(world, agent):
+    # benchmarks/engine_bound.py: the direct loop deciding through the domain's own calls.
+    for seed in range(110):
+        p = PROBABILITIES[seed % 11]
+        assert engine_bound.bound_episode(world, agent, p, seed) == run_episode(
+            world, agent, p, seed), (world, agent, p, seed)
