@@ -13,8 +13,9 @@ episodes, base seed 0):
   results directory: the engine plus chunking, the process pool and SQLite.
 
 Each is timed as wall-clock seconds and as CPU seconds (this process and its children),
-best of ``--repeat`` runs. Run: ``.venv/bin/python benchmarks/bench_reproduce.py``; it
-prints a Markdown table for BENCHMARKS.md, whose last column is the sweep/floor ratio.
+each the least over ``--repeat`` runs, the variants taking turns. Run:
+``.venv/bin/python benchmarks/bench_reproduce.py``; it prints a Markdown table for
+BENCHMARKS.md, whose last column is each variant's CPU over the floor's.
 
 ``--rows-digest`` only runs a serial sweep of the paper's grid and prints the sha256 of
 its stored rows (every column of every row, ordered by key, one ``str(row)`` a line), the
