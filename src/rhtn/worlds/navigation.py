@@ -443,28 +443,28 @@ def steer_around(
     tx, ty = target
     scored: list[tuple[Task, int]] = []
     clean: list[GridState] = []
+    closest: tuple[Task, int] | None = None  # the first of the closest: ties keep the order
     for task, after, breaks in options:
         if breaks:
             continue
         cell = after.cells[agent]
         if path is None:
             dx, dy = cell[0] - tx, cell[1] - ty
-            scored.append((task, (dx if dx >= 0 else -dx) + (dy if dy >= 0 else -dy)))
+            d = (dx if dx >= 0 else -dx) + (dy if dy >= 0 else -dy)
         else:
-            scored.append((task, path(cell)))
+            d = path(cell)
+        scored.append((task, d))
         clean.append(after)
-    if not scored:
+        if closest is None or d < closest[1]:
+            closest = scored[-1]
+    if closest is None:
         distance = path or distance_to(readings, board, target)
         return resolve_conflict(
             domain, options, lambda after: distance(after.cells[agent]), tasks, rest
         )
     noted = discrepancy.recorded
     if lookahead <= 1:
-        k = 0
-        for i in range(1, len(scored)):
-            if scored[i][1] < scored[k][1]:  # strictly: the first of equal distances wins
-                k = i
-        best, steps = scored[k]
+        best, steps = closest
         note = _why(best, steps, scored, goal, ties) if noted else ""
     else:
         order, draw = readings.step_order, memory.order_draw(agent)
