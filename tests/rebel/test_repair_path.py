@@ -14,7 +14,7 @@ from rhtn.errors import DomainError
 from rhtn.rebel.decision import ABANDONED, ACTED
 from rhtn.rebel.directives import PROJECTED, Discrepancy
 from rhtn.rebel.repairs import Abandon, Repair, as_response
-from rhtn.worlds import from_ascii
+from rhtn.worlds import from_ascii, play
 from rhtn.worlds.navigation import steer_around
 
 # Agent 0 heads down for pink ("a") straight through a red zone; left and right are as close.
@@ -304,3 +304,56 @@ def test_a_discrepancy_and_a_repair_stay_frozen_values():
     for value, name in ((one, "witness"), (repair, "note")):
         with pytest.raises(dataclasses.FrozenInstanceError):
             setattr(value, name, None)
+
+
+def _side_by_side(world):
+    """Play ``world``'s agent 0 to the end with two equal agents, one deciding with
+    ``decide`` (kept) and one with ``decide_action``; assert each step agrees and return
+    the kept decisions."""
+    goal = world.state.goals[0]
+    kept, fast = (rhtn.Agent(world.domain, "adaptive", name=0, tasks=[("reach", 0, goal)])
+                  for _ in range(2))
+    decisions = []
+    while world.status[0] == "active" and not world.done:
+        decision = kept.decide(world.state)
+        assert fast.decide_action(world.state) == (
+            decision.status, decision.action, decision.stopped)
+        assert fast.tasks == kept.tasks
+        decisions.append(decision)
+        if decision.status == ACTED:
+            world.act(0, decision.action[0])
+        else:
+            world.abandon(0, stopped=decision.stopped)
+        world.end_tick()
+    return decisions
+
+
+COVERED = """
+S0 .  .  .  .
+.  .  .  .  .
+.  .  .  #a #
+.  .  .  #  #
+"""
+
+
+def test_a_covered_destination_is_abandoned_the_same_way_with_or_without_its_note():
+    decisions = _side_by_side(from_ascii("oreschu", COVERED))
+    assert [d.status for d in decisions].count(ABANDONED) == 1
+    assert decisions[-1].status == ABANDONED and not decisions[-1].stopped
+    assert decisions[-1].events[-1].note == "its destination pink lies inside red zone 0"
+
+
+@pytest.mark.parametrize("world, picture, note", [
+    ("oreschu", COVERED, "its destination pink lies inside red zone 0"),
+    ("monster", """
+     S0 .  .  b
+     .  .  #a #
+     .  .  #  #
+     """, "its gold cell pink holds monster 0"),
+])
+def test_a_covered_goal_ends_the_episode_the_same_way_quick_or_recorded(world, picture, note):
+    quick = play(from_ascii(world, picture, goals={0: "a"}), "adaptive")
+    recorded = play(from_ascii(world, picture, goals={0: "a"}), "adaptive", decisions=True)
+    (gives_up,) = [d for d in recorded.pop("decisions") if d.status == ABANDONED]
+    assert gives_up.events[-1].note == note
+    assert quick == recorded

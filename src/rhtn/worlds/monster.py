@@ -64,7 +64,13 @@ def coward_abandons(discrepancy: Discrepancy, state: GridState) -> Abandon | Non
     monster = state.board.hazard_of(state.board.goal_cells[goal])
     if monster is None:
         return None
+    if not discrepancy.recorded:  # nobody reads the note (Discrepancy.recorded)
+        return _COWARD
     return Abandon(f"its gold cell {goal_name(goal)} holds monster {monster}")
+
+
+_COWARD = Abandon()
+"""The Coward's abandonment when nobody reads its note."""
 
 
 def monster_domain(

@@ -66,7 +66,13 @@ def covered_destination_abandons(discrepancy: Discrepancy, state: GridState) -> 
     zone = state.board.hazard_of(state.board.goal_cells[goal])
     if zone is None:
         return None
+    if not discrepancy.recorded:  # nobody reads the note (Discrepancy.recorded)
+        return _COVERED
     return Abandon(f"its destination {goal_name(goal)} lies inside red zone {zone}")
+
+
+_COVERED = Abandon()
+"""The abandonment for a covered destination when nobody reads its note."""
 
 
 def oreschu_domain(
