@@ -263,14 +263,15 @@ def first_action(domain: Domain, state: Any, cells: Any, serial: int, limit: int
         task_methods = methods.get(name)
         if task_methods is None:
             raise _undeclared(domain, task, parent)
-        args = task[1:]
-        two = len(args) == 2  # reach(agent, goal): called without the star-call
+        # A two-argument task (reach(agent, goal)) is passed on without the slice.
+        args = None if len(task) == 3 else task[1:]
         for method in task_methods:
             expansions += 1
             if expansions > limit:
                 break
             try:
-                subtasks = method.fn(state, args[0], args[1]) if two else method.fn(state, *args)
+                subtasks = (method.fn(state, task[1], task[2]) if args is None
+                            else method.fn(state, *args))
             except TypeError:
                 _check_arity(domain, f"method {method.name!r} of", name, method.fn, state,
                              task, parent)
