@@ -8,6 +8,7 @@ import pytest
 
 import rhtn
 from gridworld import make_domain, parse
+from repair_loops import flip_agent
 from rhtn.htn.planner import from_cells
 from rhtn.rebel.decision import ABANDONED, ACTED, FAILED, IDLE
 
@@ -181,14 +182,7 @@ def test_adaptive_needs_both_repair_procedures():
 
 
 def test_a_repair_that_never_settles_raises_a_repair_loop_error():
-    d = rhtn.Domain("flip")
-    d.add_action(lambda s, x: x, name="go")
-    d.directive("never")(lambda s, a: s == 1)
-    flips = iter(range(10**6))
-    d.repair_effect(lambda disc, s, tasks: [("go", 1), ("pad", next(flips))])
-    d.repair_state(lambda disc, s, tasks: None)
-    d.add_method("pad", lambda s, n: [])
-    agent = rhtn.Agent(d, rhtn.Adaptive(), tasks=[("go", 1)], max_repairs=5)
+    agent = flip_agent(max_repairs=5)
     with pytest.raises(rhtn.RepairLoopError, match="5 times in one decision"):
         agent.decide(0)
 

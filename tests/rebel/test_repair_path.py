@@ -9,6 +9,7 @@ from __future__ import annotations
 import pytest
 
 import rhtn
+from repair_loops import flip_agent
 from rhtn import run_episode
 from rhtn.errors import DomainError
 from rhtn.rebel.decision import ABANDONED, ACTED
@@ -176,22 +177,11 @@ def test_a_bad_answer_of_a_policy_gets_the_same_error_either_way(decide, answer,
         getattr(agent, decide)(state)
 
 
-def _flip_agent():
-    d = rhtn.Domain("flip")
-    d.add_action(lambda s, x: x, name="go")
-    d.directive("never")(lambda s, a: s == 1)
-    flips = iter(range(10**6))
-    d.repair_effect(lambda disc, s, tasks: [("go", 1), ("pad", next(flips))])
-    d.repair_state(lambda disc, s, tasks: None)
-    d.add_method("pad", lambda s, n: [])
-    return rhtn.Agent(d, rhtn.Adaptive(), tasks=[("go", 1)], max_repairs=2)
-
-
 def test_a_repair_loop_names_the_same_last_events_either_way():
     messages = []
     for decide in ("decide", "decide_action"):
         with pytest.raises(rhtn.RepairLoopError) as raised:
-            getattr(_flip_agent(), decide)(0)
+            getattr(flip_agent(max_repairs=2), decide)(0)
         messages.append(str(raised.value))
     assert messages[0] == messages[1]
     assert messages[0].endswith(
