@@ -17,6 +17,13 @@ each the least over ``--repeat`` runs, the variants taking turns. Run:
 ``.venv/bin/python benchmarks/bench_reproduce.py``; it prints a Markdown table for
 BENCHMARKS.md, whose last column is each variant's CPU over the floor's.
 
+``--interleaved`` times instead the three loops (floor, lower bound, ``run_episode``)
+block by block: for each block of 200 episodes in grid order, the variants take turns
+``--repeat`` times and the least CPU of each counts; the ratios are of the sums. The
+host's speed can drift by tens of percent within a minute, and this keeps the drift
+out of the ratios: the figure to compare between two trees, each run in its own
+process.
+
 ``--rows-digest`` only runs a serial sweep of the paper's grid and prints the sha256 of
 its stored rows (every column of every row, ordered by key, one ``str(row)`` a line), the
 check that a speed change kept every result: BENCHMARKS.md records the digest of the
@@ -155,6 +162,36 @@ def _same_measures(grid: Grid) -> int:
     return differ
 
 
+def interleaved(grid: Grid, repeat: int, block: int = 200) -> None:
+    """Time the loops block by block, the variants taking turns; print the table."""
+    variants = {
+        "direct loop (floor)": direct_episode,
+        "engine's lower bound (the domain's calls)": bound_episode,
+        "run_episode loop": run_episode,
+    }
+    specs = list(grid.specs())
+    total = dict.fromkeys(variants, 0.0)
+    for first in range(0, len(specs), block):
+        chunk = specs[first:first + block]
+        least = dict.fromkeys(variants, float("inf"))
+        for _ in range(repeat):
+            for name, fn in variants.items():
+                started = time.process_time()
+                for s in chunk:
+                    fn(s.world, s.agent, s.p_value, s.seed)
+                least[name] = min(least[name], time.process_time() - started)
+        for name in variants:
+            total[name] += least[name]
+    floor = total["direct loop (floor)"]
+    print(f"{len(specs)} episodes in blocks of {block}, the least CPU of {repeat} turns per "
+          f"block; load {os.getloadavg()[0]:.2f}")  # fmt: skip
+    print()
+    print("| variant | CPU s | CPU / floor |")
+    print("| --- | ---: | ---: |")
+    for name, cpu in total.items():
+        print(f"| {name} | {cpu:.2f} | {cpu / floor:.3f} |")
+
+
 def main() -> None:
     """Time every variant and print the table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -166,12 +203,17 @@ def main() -> None:
                         help="replicates of the end-to-end part (default 5)")
     parser.add_argument("--only-end-to-end", action="store_true",
                         help="time only the end-to-end part")
+    parser.add_argument("--interleaved", action="store_true",
+                        help="only time the three loops block by block, taking turns")
     parser.add_argument("--rows-digest", action="store_true",
                         help="only print the sha256 of a serial sweep's stored rows")
     args = parser.parse_args()
     if args.rows_digest:
         count, digest = rows_digest(paper_grid())
         print(f"{count} rows of a serial sweep of the paper's grid: sha256 {digest}")
+        return
+    if args.interleaved:
+        interleaved(paper_grid(), args.repeat)
         return
     if args.only_end_to_end:
         end_to_end(args.replicates, args.repeat)
