@@ -384,21 +384,6 @@ class Agent:
         are passed over; an overridden one is recorded once and added to ``answered``.
         ``record`` becomes the discrepancy's ``recorded``.
         """
-        if self.lookahead == 1 and not self._overrides:
-            # The paper's agent with nothing overridden: the checks of _violations at
-            # depth 1, in the same order, without its generator.
-            name, action = self.name, found[0]
-            assert action is not None  # decide() returns IDLE before checking when there is none
-            directives = self.domain.directives
-            for kind, checked in ((IMMEDIATE, state), (PROJECTED, found[1])):
-                for directive in directives:
-                    if (kind, directive.name, 1) in answered:
-                        continue
-                    witness = directive.predicate(checked, name)
-                    if witness:
-                        return Discrepancy(kind, directive, witness, name, action,
-                                           pending=self._cells, lookahead=1, recorded=record)
-            return None
         for discrepancy in self._violations(state, found, self.lookahead, answered, record):
             by = self._overridden_by(discrepancy.directive.name, found[3])
             if by is None:
