@@ -376,18 +376,6 @@ def repair_options(
     onto the cell the agent has just left under ``repair_no_reversal``.
     """
     ties = tie_order(readings.repair_ties, memory.tie_draw(agent))
-    return _options_in(ties, domain, state, agent, readings, memory)
-
-
-def _options_in(
-    ties: Sequence[str],
-    domain: Domain,
-    state: GridState,
-    agent: int,
-    readings: NavigationReadings,
-    memory: ReadingMemory,
-) -> list[tuple[Task, GridState, tuple[Directive, ...]]]:
-    """:func:`repair_options` for the tie order ``ties`` already drawn."""
     options = step_options(domain, state, agent, ties)
     if readings.repair_no_reversal:
         back = memory.last_cell(agent)
@@ -435,8 +423,7 @@ def steer_around(
     target = board.goal_cells[goal]
     readings = readings or _DEFAULT_READINGS
     memory = memory or _NO_MEMORY
-    ties = tie_order(readings.repair_ties, memory.tie_draw(agent))
-    options = _options_in(ties, domain, state, agent, readings, memory)
+    options = repair_options(domain, state, agent, readings, memory)
     # The Manhattan distance (the default reading) is computed inline below.
     path = distance_to(readings, board, target) if readings.repair_distance == PATH else None
     rest = list(tasks[1:]) or [("reach", agent, goal)]
@@ -465,7 +452,11 @@ def steer_around(
     noted = discrepancy.recorded
     if lookahead <= 1:
         best, steps = closest
-        note = _why(best, steps, scored, goal, ties) if noted else ""
+        # The tie order only for the note: repair_options drew the same one (a function
+        # of the reading and the agent's draw of the tick).
+        note = (_why(best, steps, scored, goal,
+                     tie_order(readings.repair_ties, memory.tie_draw(agent)))
+                if noted else "")
     else:
         order, draw = readings.step_order, memory.order_draw(agent)
         depths = [
