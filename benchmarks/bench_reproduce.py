@@ -9,16 +9,22 @@ episodes, base seed 0):
   through the calls no R-HTN agent can skip (the world's methods, actions and directive
   predicates): the least CPU any engine on the same domain could take;
 - ``run_episode loop``: :func:`rhtn.run_episode` in a plain loop, no store: the engine;
+- ``direct loop, one simulator per cell`` and ``run_episodes loop, one simulator per
+  cell``: the same two, each building its world once per cell (world, agent, p) and
+  resetting it from each seed (:func:`direct_loop.direct_episodes`,
+  :func:`rhtn.worlds.episode.run_episodes`), as the sweep plays its cells;
 - ``sweep serial`` / ``sweep 2 workers``: :func:`rhtn.lab.sweep.run_sweep` into a fresh
   results directory: the engine plus chunking, the process pool and SQLite.
 
 Each is timed as wall-clock seconds and as CPU seconds (this process and its children),
 each the least over ``--repeat`` runs, the variants taking turns. Run:
 ``.venv/bin/python benchmarks/bench_reproduce.py``; it prints a Markdown table for
-BENCHMARKS.md, whose last column is each variant's CPU over the floor's.
+BENCHMARKS.md, whose last two columns are each variant's CPU over the floor's and over
+the floor that builds its simulator once per cell.
 
-``--interleaved`` times instead the three loops (floor, lower bound, ``run_episode``)
-block by block: for each block of 200 episodes in grid order, the variants take turns
+``--interleaved`` times instead the loops (floor, lower bound, ``run_episode``, and the
+two that build their world once per cell) block by block: for each block of 200
+episodes in grid order, the variants take turns
 ``--repeat`` times and the least CPU of each counts; the ratios are of the sums. The
 host's speed can drift by tens of percent within a minute, and this keeps the drift
 out of the ratios: the figure to compare between two trees, each run in its own
@@ -51,13 +57,14 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from direct_loop import direct_episode
+from direct_loop import direct_episode, direct_episodes
 from engine_bound import bound_episode
 from rhtn import run_episode
 from rhtn.cli import main as rhtn_main
-from rhtn.lab.grid import Grid, paper_grid
+from rhtn.lab.grid import EpisodeSpec, Grid, paper_grid
 from rhtn.lab.replicates import run_replicates
 from rhtn.lab.sweep import run_sweep
+from rhtn.worlds.episode import run_episodes
 
 
 def _cpu() -> float:
@@ -79,6 +86,27 @@ def _loop(episode_fn: Callable[..., dict], grid: Grid) -> Callable[[], list[dict
 
     def run() -> list[dict]:
         return [episode_fn(s.world, s.agent, s.p_value, s.seed) for s in grid.specs()]
+
+    return run
+
+
+def _cells(specs: list[EpisodeSpec]) -> list[tuple[str, str, float, list[int]]]:
+    """``specs`` as runs of one cell: ``(world, agent, p, seeds)``, in order."""
+    runs: list[tuple[str, str, float, list[int]]] = []
+    for s in specs:
+        if runs and runs[-1][:3] == (s.world, s.agent, s.p_value):
+            runs[-1][3].append(s.seed)
+        else:
+            runs.append((s.world, s.agent, s.p_value, [s.seed]))
+    return runs
+
+
+def _cell_loop(episodes_fn: Callable[..., list[dict]], grid: Grid) -> Callable[[], list[dict]]:
+    """A serial loop of ``episodes_fn(world, agent, p, seeds)`` over ``grid``'s cells."""
+    runs = _cells(list(grid.specs()))
+
+    def run() -> list[dict]:
+        return [r for world, agent, p, seeds in runs for r in episodes_fn(world, agent, p, seeds)]
 
     return run
 
@@ -169,27 +197,38 @@ def interleaved(grid: Grid, repeat: int, block: int = 200) -> None:
         "engine's lower bound (the domain's calls)": bound_episode,
         "run_episode loop": run_episode,
     }
+    per_cell = {
+        "direct loop, one simulator per cell": direct_episodes,
+        "run_episodes loop, one simulator per cell": run_episodes,
+    }
     specs = list(grid.specs())
-    total = dict.fromkeys(variants, 0.0)
+    total = dict.fromkeys([*variants, *per_cell], 0.0)
     for first in range(0, len(specs), block):
         chunk = specs[first:first + block]
-        least = dict.fromkeys(variants, float("inf"))
+        runs = _cells(chunk)
+        least = dict.fromkeys(total, float("inf"))
         for _ in range(repeat):
             for name, fn in variants.items():
                 started = time.process_time()
                 for s in chunk:
                     fn(s.world, s.agent, s.p_value, s.seed)
                 least[name] = min(least[name], time.process_time() - started)
+            for name, cells_fn in per_cell.items():
+                started = time.process_time()
+                for world, agent, p, seeds in runs:
+                    cells_fn(world, agent, p, seeds)
+                least[name] = min(least[name], time.process_time() - started)
         for name in variants:
             total[name] += least[name]
     floor = total["direct loop (floor)"]
+    floor_per_cell = total["direct loop, one simulator per cell"]
     print(f"{len(specs)} episodes in blocks of {block}, the least CPU of {repeat} turns per "
           f"block; load {os.getloadavg()[0]:.2f}")  # fmt: skip
     print()
-    print("| variant | CPU s | CPU / floor |")
-    print("| --- | ---: | ---: |")
+    print("| variant | CPU s | CPU / floor | CPU / floor per cell |")
+    print("| --- | ---: | ---: | ---: |")
     for name, cpu in total.items():
-        print(f"| {name} | {cpu:.2f} | {cpu / floor:.3f} |")
+        print(f"| {name} | {cpu:.2f} | {cpu / floor:.3f} | {cpu / floor_per_cell:.3f} |")
 
 
 def main() -> None:
@@ -204,7 +243,7 @@ def main() -> None:
     parser.add_argument("--only-end-to-end", action="store_true",
                         help="time only the end-to-end part")
     parser.add_argument("--interleaved", action="store_true",
-                        help="only time the three loops block by block, taking turns")
+                        help="only time the loops block by block, taking turns")
     parser.add_argument("--rows-digest", action="store_true",
                         help="only print the sha256 of a serial sweep's stored rows")
     args = parser.parse_args()
@@ -224,6 +263,8 @@ def main() -> None:
         "direct loop (floor), serial": _loop(direct_episode, grid),
         "engine's lower bound (the domain's calls), serial": _loop(bound_episode, grid),
         "run_episode loop, serial": _loop(run_episode, grid),
+        "direct loop, one simulator per cell, serial": _cell_loop(direct_episodes, grid),
+        "run_episodes loop, one simulator per cell, serial": _cell_loop(run_episodes, grid),
         "rhtn sweep, serial": _sweep(grid, "serial", 1),
         f"rhtn sweep, process pool, {args.workers} workers": _sweep(grid, "process", args.workers),
     }
@@ -237,16 +278,18 @@ def main() -> None:
                 wall, cpu = min(wall, best[name][0]), min(cpu, best[name][1])
             best[name] = (wall, cpu)
     floor, floor_cpu = best["direct loop (floor), serial"]
+    per_cell_cpu = best["direct loop, one simulator per cell, serial"][1]
     print(f"{n} episodes; {os.cpu_count()} CPUs; least wall and least CPU of {args.repeat}; load "
           f"{os.getloadavg()[0]:.2f}; Python "
           f"{sys.version.split()[0]}")  # fmt: skip
     print()
-    print("| variant | wall s | CPU s | episodes/s (wall) | wall / floor | CPU / floor |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: |")
+    print("| variant | wall s | CPU s | episodes/s (wall) | wall / floor | CPU / floor | "
+          "CPU / floor per cell |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
     for name, (wall, cpu) in best.items():
         print(
             f"| {name} | {wall:.2f} | {cpu:.2f} | {n / wall:,.0f} | {wall / floor:.2f} | "
-            f"{cpu / floor_cpu:.2f} |"
+            f"{cpu / floor_cpu:.2f} | {cpu / per_cell_cpu:.2f} |"
         )
     sample = Grid(grid.worlds, grid.agents, grid.probabilities, 10, grid.base_seed)
     print()

@@ -48,15 +48,34 @@ def _check_readings(world: str, config: Any) -> None:
 
 def direct_episode(world: str, agent: str, p: float = 0.0, seed: int = 0, **config: Any) -> dict:
     """One episode of ``world`` with ``agent``'s behaviour as a plain loop; its measures."""
+    return _play(_simulator(world, agent, p, config), agent, seed)
+
+
+def direct_episodes(
+    world: str, agent: str, p: float, seeds: list[int], **config: Any
+) -> list[dict]:
+    """:func:`direct_episode` for each seed, on one simulator built once and reset from each
+    seed, as :func:`rhtn.worlds.episode.run_episodes` plays a sweep's cell: the floor for
+    an engine that builds its world once per cell."""
+    sim = _simulator(world, agent, p, config)
+    return [_play(sim, agent, seed) for seed in seeds]
+
+
+def _simulator(world: str, agent: str, p: float, config: dict[str, Any]) -> Any:
+    """``world``'s simulator for ``p`` and ``config``, its readings checked, not yet reset."""
     if agent not in AGENTS:
         raise ValueError(f"unknown agent {agent!r}")
-    info = world_named(world)
     settings = make_config(world, p=p, **config)
     _check_readings(world, settings)
+    return world_named(world).simulator(settings)
+
+
+def _play(sim: Any, agent: str, seed: int) -> dict:
+    """Reset ``sim`` from ``seed`` and play its episode to the end; the measures."""
+    settings = sim.config
     order = settings.step_order
     steps = [(name, *DELTA[name]) for name in TIE_STEPS[settings.repair_ties]]
     abandons_covered = settings.abandon_covered_goal
-    sim = info.simulator(settings)
     sim.reset(seed)
     board = sim.board
     hazard_at = board.hazard_at
@@ -107,7 +126,7 @@ def direct_episode(world: str, agent: str, p: float = 0.0, seed: int = 0, **conf
                 break
         sim.end_tick()
     return {
-        "domain": world,
+        "domain": sim.name,
         "agent": agent,
         "p": sim.config.p,
         "seed": seed,

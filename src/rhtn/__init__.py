@@ -42,7 +42,7 @@ if TYPE_CHECKING:  # what the names below are, for type checkers; loaded on firs
         read_trace,
         run_online,
     )
-    from rhtn.worlds.episode import run_episode
+    from rhtn.worlds.episode import run_episode, run_episodes
 
 # Each name the package offers and the module that defines it. They load on first use,
 # so that importing one layer (``rhtn.htn``) does not load the layers above it.
@@ -56,7 +56,7 @@ _EXPORTS = {
          "SimulatedEnvironment", "TraceWriter", "read_trace", "run_online"),
         "rhtn.rebel",
     ),
-    "run_episode": "rhtn.worlds.episode",
+    **dict.fromkeys(("run_episode", "run_episodes"), "rhtn.worlds.episode"),
 }
 
 __all__ = [
@@ -88,6 +88,7 @@ __all__ = [
     "format_task",
     "read_trace",
     "run_episode",
+    "run_episodes",
     "run_online",
 ]
 

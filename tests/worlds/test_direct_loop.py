@@ -75,3 +75,14 @@ def test_the_engine_bound_plays_the_same_episodes(world, agent):
         p = PROBABILITIES[seed % 11]
         assert engine_bound.bound_episode(world, agent, p, seed) == run_episode(
             world, agent, p, seed), (world, agent, p, seed)
+
+
+@pytest.mark.parametrize("readings", list(READINGS))
+@pytest.mark.parametrize("world", ["oreschu", "monster"])
+@pytest.mark.parametrize("agent", ["compliant", "nonadaptive", "adaptive"])
+def test_the_direct_loop_on_one_simulator_plays_each_seeds_episode(world, agent, readings):
+    # direct_episodes: the floor for an engine that builds its world once per cell.
+    settings = READINGS[readings]
+    seeds = [7, 0, 7, 3, 12]
+    assert direct_loop.direct_episodes(world, agent, 0.25, seeds, **settings) == [
+        direct_loop.direct_episode(world, agent, 0.25, seed, **settings) for seed in seeds]

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from itertools import groupby
 from typing import Any
 
 from rhtn.errors import ConfigError
@@ -41,19 +42,35 @@ def run_chunk(
     """Run every episode of ``specs`` in order; returns their store rows.
 
     ``overrides[world]`` are the configuration keywords passed to the episode function;
-    ``config_hashes[world]`` is recorded in each row.
+    ``config_hashes[world]`` is recorded in each row. With the default episode function,
+    :func:`rhtn.run_episode`, each run of consecutive episodes of one cell (world, agent,
+    p) is played by :func:`rhtn.worlds.episode.run_episodes` on one world, built once:
+    the same results, without building the world for every episode.
     """
-    rows = []
+    from rhtn.worlds.episode import run_episode, run_episodes
+
+    rows: list[dict[str, Any]] = []
     measures: dict[str, tuple[str, ...]] = {}  # each world's, read once per chunk
-    for spec in specs:
-        result = episode_fn(
-            spec.world, spec.agent, spec.p_value, spec.seed, **overrides.get(spec.world, {})
-        )
-        own = measures.get(spec.world)
+    for (world, agent, p), cell in groupby(specs, key=_cell_of):
+        run = list(cell)
+        settings = overrides.get(world, {})
+        results: Sequence[Mapping[str, Any]]
+        if episode_fn is run_episode:
+            results = run_episodes(world, agent, p, [s.seed for s in run], **settings)
+        else:
+            results = [episode_fn(world, agent, p, s.seed, **settings) for s in run]
+        own = measures.get(world)
         if own is None:
-            own = measures[spec.world] = world_measures(spec.world)
-        rows.append(episode_row(spec, result, config_hashes[spec.world], measures=own))
+            own = measures[world] = world_measures(world)
+        config_hash = config_hashes[world]
+        rows.extend(episode_row(spec, result, config_hash, measures=own)
+                    for spec, result in zip(run, results, strict=True))
     return rows
+
+
+def _cell_of(spec: EpisodeSpec) -> tuple[str, str, float]:
+    """The cell an episode belongs to: what its world is built from (world, agent, p)."""
+    return spec.world, spec.agent, spec.p_value
 
 
 def _die_with_parent(parent: int) -> None:

@@ -2,12 +2,13 @@
 
 Each world is a simulator (reset with a seed, step one tick, report measures), an HTN
 domain (``reach`` with ``navigate_distant`` and ``navigate_close``) and its directive and
-repairs. :func:`run_episode` plays one episode with R-HTN agents.
+repairs. :func:`run_episode` plays one episode with R-HTN agents, :func:`run_episodes`
+one per seed on one world.
 """
 
 from rhtn.worlds.ascii import from_ascii, render
 from rhtn.worlds.config import MonsterConfig, OreschuConfig, WorldConfig
-from rhtn.worlds.episode import Episode, play, run_episode
+from rhtn.worlds.episode import Episode, play, run_episode, run_episodes
 from rhtn.worlds.grid import MOVES, STEPS, Board, GridState, HazardId
 from rhtn.worlds.monster import Monster, monster_domain
 from rhtn.worlds.oreschu import Oreschu, oreschu_domain
@@ -43,5 +44,6 @@ __all__ = [
     "play",
     "render",
     "run_episode",
+    "run_episodes",
     "world_named",
 ]

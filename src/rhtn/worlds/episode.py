@@ -1,6 +1,7 @@
-"""One episode of a world, played by R-HTN agents: :class:`Episode`, and its two shortcuts.
+"""One episode of a world, played by R-HTN agents: :class:`Episode`, and its shortcuts.
 
 ``run_episode(world, agent, p, seed, ...)`` is ``Episode(world, agent, p, seed, ...).run()``;
+``run_episodes(world, agent, p, seeds, ...)`` is the same for each seed, on one world;
 ``play(world, agent, ...)`` is ``Episode.on(world, agent, ...).run()`` for a world already
 reset or set up (a hand-drawn map). One path plays every episode:
 
@@ -23,7 +24,7 @@ and ``timed=True`` to measure the time the agents spend deciding.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
@@ -185,16 +186,19 @@ class Episode:
         episode.timed = timed
         return episode
 
-    def run(self, on_tick: OnTick | None = None) -> dict[str, Any]:
+    def run(self, on_tick: OnTick | None = None, *, seed: int | None = None) -> dict[str, Any]:
         """Play the episode (after resetting the world with the seed) and return its measures.
 
         The result is ``{"domain", "agent", "p", "seed", "ticks", ...}`` with the world's
         measures (:attr:`rhtn.worlds.registry.WorldInfo.measures`): the object
         ``rhtn run --json`` prints and the trace's last line holds. ``on_tick(world)``
-        is called after the start and after every tick.
+        is called after the start and after every tick. ``seed`` plays from that seed
+        instead of the episode's own, resetting the world with it: one Episode plays
+        many seeds on one world (:func:`run_episodes`).
         """
-        if self.seed is not None:
-            self.world.reset(self.seed)
+        seed = self.seed if seed is None else check_seed(seed)
+        if seed is not None:
+            self.world.reset(seed)
         trace = self.trace
         writer = TraceWriter(trace) if isinstance(trace, str | Path) else trace
         try:
@@ -380,3 +384,32 @@ def run_episode(
     0
     """
     return Episode(world, agent, p, seed, **options).run()
+
+
+def run_episodes(
+    world: str,
+    agent: PolicyLike = DEFAULT_VARIANT,
+    p: float = 0.0,
+    seeds: Iterable[int] = (0,),
+    **options: Any,
+) -> list[dict[str, Any]]:
+    """``[run_episode(world, agent, p, seed, **options) for seed in seeds]``, on one world.
+
+    The world is built and its configuration checked once, then reset from each seed in
+    turn (what :meth:`rhtn.worlds.GridWorld.reset` is for), so the results are
+    run_episode's, seed for seed, in any order. A sweep plays each cell's episodes this
+    way: building the world, its domain and its checked configuration for every episode
+    cost about a tenth of a sweep's CPU (BENCHMARKS.md). Every seed is checked before
+    the first episode starts. ``trace`` is refused, since each episode would overwrite
+    the one before: give it to :func:`run_episode`, one seed at a time.
+    """
+    if options.get("trace") is not None:
+        raise ConfigError(
+            "run_episodes writes no trace (each episode would overwrite the one before); "
+            "give trace to run_episode, one seed at a time"
+        )
+    if isinstance(seeds, int | str | bytes):
+        raise ConfigError(f"seeds must be a sequence of seeds, not {seeds!r}")
+    checked = [check_seed(seed) for seed in seeds]
+    episode = Episode(world, agent, p, checked[0] if checked else 0, **options)
+    return [episode.run(seed=seed) for seed in checked]
