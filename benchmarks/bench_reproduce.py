@@ -218,7 +218,7 @@ def interleaved(grid: Grid, repeat: int, block: int = 200) -> None:
                 for world, agent, p, seeds in runs:
                     cells_fn(world, agent, p, seeds)
                 least[name] = min(least[name], time.process_time() - started)
-        for name in variants:
+        for name in total:
             total[name] += least[name]
     floor = total["direct loop (floor)"]
     floor_per_cell = total["direct loop, one simulator per cell"]
