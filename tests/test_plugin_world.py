@@ -176,3 +176,13 @@ def test_the_extended_experiment_and_the_ablation_take_the_plugin_world(plugin, 
                  backend="serial")
     report, *_ = write_ablation(tmp_path / "abl", 1, ("wildfire",), grid=grid)
     assert "## WILDFIRE: pooled means" in report.read_text()
+
+
+def test_the_plugin_world_plays_the_same_episodes_on_one_simulator(plugin):
+    # A sweep plays a cell's episodes on one simulator reset from each seed (run_episodes).
+    from rhtn.worlds.episode import run_episode, run_episodes
+
+    seeds = [3, 0, 3, 1]
+    for agent in ("compliant", "adaptive", "adaptive-hold"):
+        assert run_episodes("wildfire", agent, 0.3, seeds) == [
+            run_episode("wildfire", agent, 0.3, seed) for seed in seeds]
