@@ -30,6 +30,11 @@ host's speed can drift by tens of percent within a minute, and this keeps the dr
 out of the ratios: the figure to compare between two trees, each run in its own
 process.
 
+``--paired ROUNDS`` times instead whole runs of the floor, the floor with one simulator
+per cell and the serial sweep, once each per round in an order that turns from round to
+round, and prints the median over the rounds of each one's CPU ratio to the two floors
+(with the least and the most): the sweep's own figure, store included.
+
 ``--rows-digest`` only runs a serial sweep of the paper's grid and prints the sha256 of
 its stored rows (every column of every row, ordered by key, one ``str(row)`` a line), the
 check that a speed change kept every result: BENCHMARKS.md records the digest of the
@@ -49,6 +54,7 @@ import contextlib
 import hashlib
 import os
 import resource
+import statistics
 import sys
 import tempfile
 import time
@@ -190,6 +196,40 @@ def _same_measures(grid: Grid) -> int:
     return differ
 
 
+def paired(grid: Grid, rounds: int) -> None:
+    """Time whole runs in rounds, the order turning each round; print each ratio's median.
+
+    Each round runs the direct loop, the direct loop with one simulator per cell and the
+    serial sweep once each, in an order that rotates from round to round, so a drift in
+    the host's speed falls on each in turn; a round's ratios are of runs a few seconds
+    apart, and the median over the rounds is the figure.
+    """
+    variants = {
+        "direct loop (floor)": _loop(direct_episode, grid),
+        "direct loop, one simulator per cell": _cell_loop(direct_episodes, grid),
+        "rhtn sweep, serial": _sweep(grid, "serial", 1),
+    }
+    names = list(variants)
+    cpu: dict[str, list[float]] = {name: [] for name in names}
+    for r in range(rounds):
+        for name in names[r % len(names):] + names[:r % len(names)]:
+            cpu[name].append(_timed(variants[name])[1])
+    floor, per_cell = cpu[names[0]], cpu[names[1]]
+    print(f"{len(grid)} episodes; {rounds} rounds of whole runs, the order turning; load "
+          f"{os.getloadavg()[0]:.2f}")  # fmt: skip
+    print()
+    print("| variant | median CPU s | CPU / floor: median (least, most) | "
+          "CPU / floor per cell: median (least, most) |")
+    print("| --- | ---: | ---: | ---: |")
+    for name in names:
+        over = [a / b for a, b in zip(cpu[name], floor, strict=True)]
+        over_cell = [a / b for a, b in zip(cpu[name], per_cell, strict=True)]
+        print(f"| {name} | {statistics.median(cpu[name]):.2f} | "
+              f"{statistics.median(over):.3f} ({min(over):.3f}, {max(over):.3f}) | "
+              f"{statistics.median(over_cell):.3f} ({min(over_cell):.3f}, "
+              f"{max(over_cell):.3f}) |")
+
+
 def interleaved(grid: Grid, repeat: int, block: int = 200) -> None:
     """Time the loops block by block, the variants taking turns; print the table."""
     variants = {
@@ -244,6 +284,9 @@ def main() -> None:
                         help="time only the end-to-end part")
     parser.add_argument("--interleaved", action="store_true",
                         help="only time the loops block by block, taking turns")
+    parser.add_argument("--paired", type=int, metavar="ROUNDS", default=0,
+                        help="only time whole runs of the floor, the floor per cell and the "
+                             "serial sweep in ROUNDS rounds, the order turning")
     parser.add_argument("--rows-digest", action="store_true",
                         help="only print the sha256 of a serial sweep's stored rows")
     args = parser.parse_args()
@@ -253,6 +296,9 @@ def main() -> None:
         return
     if args.interleaved:
         interleaved(paper_grid(), args.repeat)
+        return
+    if args.paired:
+        paired(paper_grid(), args.paired)
         return
     if args.only_end_to_end:
         end_to_end(args.replicates, args.repeat)
