@@ -52,6 +52,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import hashlib
+import operator
 import os
 import resource
 import statistics
@@ -59,6 +60,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable
+from itertools import groupby
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -71,6 +73,9 @@ from rhtn.lab.grid import EpisodeSpec, Grid, paper_grid
 from rhtn.lab.replicates import run_replicates
 from rhtn.lab.sweep import run_sweep
 from rhtn.worlds.episode import run_episodes
+
+_CELL = operator.attrgetter("world", "agent", "p_value")
+"""An episode's cell (world, agent, p): what its world is built from."""
 
 
 def _cpu() -> float:
@@ -97,14 +102,10 @@ def _loop(episode_fn: Callable[..., dict], grid: Grid) -> Callable[[], list[dict
 
 
 def _cells(specs: list[EpisodeSpec]) -> list[tuple[str, str, float, list[int]]]:
-    """``specs`` as runs of one cell: ``(world, agent, p, seeds)``, in order."""
-    runs: list[tuple[str, str, float, list[int]]] = []
-    for s in specs:
-        if runs and runs[-1][:3] == (s.world, s.agent, s.p_value):
-            runs[-1][3].append(s.seed)
-        else:
-            runs.append((s.world, s.agent, s.p_value, [s.seed]))
-    return runs
+    """``specs`` as runs of one cell: ``(world, agent, p, seeds)``, in order, grouped as
+    :func:`rhtn.lab.executors.run_chunk` groups a chunk's episodes."""
+    return [(world, agent, p, [s.seed for s in run])
+            for (world, agent, p), run in groupby(specs, key=_CELL)]
 
 
 def _cell_loop(episodes_fn: Callable[..., list[dict]], grid: Grid) -> Callable[[], list[dict]]:
